@@ -1,0 +1,74 @@
+"""Rows of one batched evaluation and their random streams.
+
+A batch is what a response-producing partial model receives: the chosen
+partial model of every class it depends on (array-valued fields hold one value
+per row) and, for random processes, one independent random stream per row.
+
+References
+----------
+Thesis §2.4.1.1 (sub-sampling of random processes per parameter sample).
+"""
+
+from __future__ import annotations
+
+import zlib
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from modelassess.model import PartialModel
+
+
+@dataclass(frozen=True)
+class RowStreams:
+    """Per-row random streams keyed by (seed, purpose, sample, subsample).
+
+    The stream of a row depends only on the run seed, a purpose string (the
+    model class that draws, e.g. a process) and the row's sample and
+    subsample indices, so results do not depend on block size, order or
+    worker count, and every global model sees the same process realisation
+    for the same (sample, subsample) (common random numbers).
+    """
+
+    seed: int
+    sample: np.ndarray
+    subsample: np.ndarray
+
+    def generators(self, purpose: str) -> list[np.random.Generator]:
+        """One independent generator per row for ``purpose``."""
+        tag = zlib.crc32(purpose.encode())
+        return [
+            np.random.default_rng(np.random.SeedSequence(self.seed, spawn_key=(tag, int(s), int(j))))
+            for s, j in zip(self.sample, self.subsample, strict=True)
+        ]
+
+
+@dataclass(frozen=True)
+class Batch:
+    """The rows of one evaluation call.
+
+    Attributes
+    ----------
+    size : int
+        Number of rows.
+    components : mapping of str to PartialModel
+        Chosen partial model per model class of the global model.
+    streams : RowStreams
+        Random streams, one per row.
+    """
+
+    size: int
+    components: Mapping[str, PartialModel]
+    streams: RowStreams
+
+    def component(self, model_class: str) -> PartialModel:
+        """The chosen partial model of ``model_class``."""
+        try:
+            return self.components[model_class]
+        except KeyError:
+            raise KeyError(f"the global model has no partial model of class {model_class!r}") from None
+
+    def has(self, model_class: str) -> bool:
+        """Whether the global model includes ``model_class``."""
+        return model_class in self.components

@@ -1,0 +1,151 @@
+"""The ``modelassess`` command line.  No physics here: it only calls the API.
+
+Exit codes: 0 success, 2 user error (bad catalog, arguments or paths),
+1 internal error (a bug: please report it with the traceback shown).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+from collections.abc import Sequence
+
+from modelassess.errors import UserError
+
+EPILOG = """examples:
+  modelassess plugins
+  modelassess validate catalogs/quickstart.toml
+  modelassess run catalogs/quickstart.toml -o results/quickstart.nc
+"""
+
+
+def _cmd_plugins(args: argparse.Namespace) -> int:
+    from modelassess.registry import load_registry
+
+    registry = load_registry(tuple(args.plugins))
+    for name, mc in sorted(registry.model_classes.items()):
+        info = registry.info(mc)
+        neutral = f" (neutral: {mc.neutral})" if mc.neutral else ""
+        print(f"{name}{neutral} — {mc.summary}  [{info.distribution} {info.version}]")
+        for cls in registry.of_class(name):
+            pinfo = registry.info(cls)
+            print(f"  {cls.name}: {cls.summary}  [{pinfo.distribution} {pinfo.version}]")
+            for spec in cls.parameter_specs():
+                unit = f" [{spec.unit}]" if spec.unit else ""
+                print(f"      {spec.name} = {spec.default!r}{unit}  {spec.doc}")
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from modelassess.catalog import load_catalog
+
+    catalog = load_catalog(args.catalog, plugins=tuple(args.plugins))
+    print(f"{args.catalog}: valid ({len(catalog.models)} models, responses {', '.join(catalog.responses)})")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from modelassess.catalog import load_catalog
+    from modelassess.engine import run_catalog
+    from modelassess.results import check_writable, write_netcdf
+
+    catalog = load_catalog(args.catalog, plugins=tuple(args.plugins))
+    output = args.output or catalog.schema.output
+    if output is None:
+        raise UserError("no output file given", file=args.catalog, hint="pass -o OUT.nc or set output = '...'")
+    check_writable(output)
+    ds = run_catalog(catalog)
+    path = write_netcdf(ds, output)
+    print(f"wrote {path}")
+    if not args.quiet:
+        print(summary_table(ds))
+    return 0
+
+
+def summary_table(ds) -> str:
+    """A plain-text table of the responses over model and the first sweep dimension."""
+    names = [v for v in ds.data_vars]
+    reduced = ds
+    for dim in ("sample", "subsample"):
+        if dim in reduced.dims:
+            reduced = reduced.mean(dim)
+    other = [d for d in reduced.dims if d != "model"]
+    lines = []
+    for name in names:
+        da = reduced[name]
+        lines.append(f"{name} [{da.attrs.get('units', '')}] — {da.attrs.get('long_name', '')}")
+        if other:
+            first = other[0]
+            da = da.transpose("model", first, ...)
+            header = f"{'model':<24}" + "".join(f"{float(v):>9.4g}" for v in ds[first].values)
+            lines.append(f"  {first} [{ds[first].attrs.get('units', '')}]".ljust(24) + header[24:])
+            for m in range(da.sizes["model"]):
+                vals = da.isel(model=m).values.reshape(da.sizes[first], -1)[:, 0]
+                lines.append(f"  {ds['model'].values[m]!s:<22}" + "".join(f"{v:>9.4f}" for v in vals))
+        else:
+            for m in range(da.sizes["model"]):
+                lines.append(f"  {ds['model'].values[m]!s:<22}{float(da.isel(model=m)):>9.4f}")
+    return "\n".join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser, including commands added by plugins."""
+    parser = argparse.ArgumentParser(
+        prog="modelassess",
+        description="Assess coupled engineering models with uncertainty and sensitivity analysis.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    from modelassess import __version__
+
+    parser.add_argument("--version", action="version", version=f"modelassess {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    def add(name: str, func, help: str, example: str) -> argparse.ArgumentParser:  # noqa: A002
+        p = sub.add_parser(name, help=help, description=help, epilog=f"example:\n  {example}",
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.add_argument("--plugins", action="append", default=[], metavar="MODULE",
+                       help="import an extra plugin module (repeatable)")
+        p.set_defaults(func=func)
+        return p
+
+    add("plugins", _cmd_plugins, "list model classes, partial models and their parameters", "modelassess plugins")
+    p = add("validate", _cmd_validate, "check a catalog without computing",
+            "modelassess validate catalogs/quickstart.toml")
+    p.add_argument("catalog", help="catalog file (TOML)")
+    p = add("run", _cmd_run, "run a catalog and write the result as netCDF",
+            "modelassess run catalogs/quickstart.toml -o results/quickstart.nc")
+    p.add_argument("catalog", help="catalog file (TOML)")
+    p.add_argument("-o", "--output", help="netCDF file to write (default: the catalog's output)")
+    p.add_argument("-q", "--quiet", action="store_true", help="print only where the result went")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args))
+    except UserError as exc:
+        print(f"error: {exc.format()}", file=sys.stderr)
+        return exc.exit_code
+    except BrokenPipeError:  # output piped into a pager or head that closed early
+        sys.stderr.close()
+        return 0
+    except KeyboardInterrupt:
+        print("interrupted: no output was written", file=sys.stderr)
+        return 130
+    except Exception:  # an internal error: show everything and ask for a report
+        traceback.print_exc()
+        print("internal error: this is a bug in modelassess or a plugin; please report it with the "
+              "traceback above", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,102 @@
+"""Running a catalog: rows over (sweep points × samples × sub-samples), in blocks.
+
+Each global model is evaluated by its root partial model on batches of rows;
+swept parameters become array-valued fields over the rows of a batch.  The
+random stream of a row depends only on (seed, sample, subsample), never on the
+block, so results are identical for any block size.
+
+References
+----------
+Thesis §2.2 (Monte Carlo simulation), §2.4.1.1 (sub-sampling setting).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Mapping
+
+import numpy as np
+import xarray as xr
+
+from modelassess.batch import Batch, RowStreams
+from modelassess.catalog import Catalog, GlobalModel, load_catalog
+from modelassess.model import PartialModel
+from modelassess.results import build_dataset
+
+
+@dataclasses.dataclass(frozen=True)
+class RowLayout:
+    """How the rows of one global model map onto result dimensions."""
+
+    shape: tuple[int, ...]  # sweep lengths..., samples, subsamples
+    sweep_values: tuple[np.ndarray, ...]  # per sweep axis, one value per row
+    sample: np.ndarray
+    subsample: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+
+def row_layout(catalog: Catalog, subsamples: int) -> RowLayout:
+    """Flatten (sweep points, samples, sub-samples) into rows, C order."""
+    lengths = [len(a.values) for a in catalog.sweeps]
+    shape = (*lengths, catalog.schema.sampling.samples, subsamples)
+    index = np.indices(shape).reshape(len(shape), -1)
+    sweep_values = tuple(axis.values[index[k]] for k, axis in enumerate(catalog.sweeps))
+    return RowLayout(shape, sweep_values, index[-2], index[-1])
+
+
+def _rows(pm: PartialModel, arrays: Mapping[str, np.ndarray], rows: slice) -> PartialModel:
+    if not arrays:
+        return pm
+    return dataclasses.replace(pm, **{k: v[rows] for k, v in arrays.items()})  # type: ignore[type-var]
+
+
+def evaluate_model(catalog: Catalog, model: GlobalModel) -> dict[str, np.ndarray]:
+    """Evaluate one global model over all rows.
+
+    Returns
+    -------
+    dict of str to ndarray
+        Response arrays of shape (sweep lengths..., samples, subsamples).
+    """
+    sampling = catalog.schema.sampling
+    n_sub = sampling.subsamples if model.has_process else 1
+    layout = row_layout(catalog, n_sub)
+    varying: dict[str, dict[str, np.ndarray]] = {c: {} for c in model.components}
+    for axis, values in zip(catalog.sweeps, layout.sweep_values, strict=True):
+        varying[axis.model_class][axis.parameter] = values
+    out = {name: np.empty(layout.size) for name in catalog.responses}
+    for start in range(0, layout.size, sampling.block_size):
+        rows = slice(start, min(start + sampling.block_size, layout.size))
+        components = {c: _rows(pm, varying[c], rows) for c, pm in model.components.items()}
+        streams = RowStreams(catalog.schema.seed, layout.sample[rows], layout.subsample[rows])
+        batch = Batch(rows.stop - rows.start, components, streams)
+        result = components[model.root].evaluate(batch)
+        for name in catalog.responses:
+            out[name][rows] = np.asarray(result[name], dtype=float)
+    shape = layout.shape
+    full = (*shape[:-1], sampling.subsamples)
+    return {name: np.broadcast_to(values.reshape(shape), full) for name, values in out.items()}
+
+
+def run_catalog(catalog: Catalog | str | os.PathLike[str]) -> xr.Dataset:
+    """Run every global model of a catalog and return the labelled result.
+
+    Parameters
+    ----------
+    catalog
+        A :class:`~modelassess.catalog.Catalog` or the path of a catalog file.
+
+    Returns
+    -------
+    xarray.Dataset
+        Responses over ``model``, the sweep dimensions, and ``sample`` /
+        ``subsample`` where their sizes exceed one.
+    """
+    if not isinstance(catalog, Catalog):
+        catalog = load_catalog(catalog)
+    results = [evaluate_model(catalog, model) for model in catalog.models]
+    return build_dataset(catalog, results)

@@ -1,0 +1,103 @@
+"""Labelled results: building the xarray Dataset and writing it safely.
+
+Conventions: responses over ``model`` (with one ``model_<class>``
+coordinate per model class), the sweep dimensions, then ``sample`` and
+``subsample`` when their sizes exceed one; ``units`` and ``long_name`` on every
+variable and coordinate; provenance in attrs as plain strings and numbers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+import xarray as xr
+
+from modelassess.errors import UserError
+
+if TYPE_CHECKING:
+    from modelassess.catalog import Catalog
+
+
+def package_version() -> str:
+    """Installed version of modelassess."""
+    from modelassess import __version__
+
+    return __version__
+
+
+def build_dataset(catalog: Catalog, results: list[dict[str, np.ndarray]]) -> xr.Dataset:
+    """Stack per-model response arrays into one labelled Dataset."""
+    sampling = catalog.schema.sampling
+    dims = ["model", *(a.dim for a in catalog.sweeps), "sample", "subsample"]
+    data_vars = {}
+    for name in catalog.responses:
+        values = np.stack([r[name] for r in results])
+        out = catalog.outputs[name]
+        data_vars[name] = (dims, values, {"units": out.unit, "long_name": out.long_name})
+    coords: dict[str, tuple] = {
+        "model": ("model", [m.name for m in catalog.models], {"units": "", "long_name": "global model"}),
+        "sample": ("sample", np.arange(sampling.samples), {"units": "1", "long_name": "parameter sample"}),
+        "subsample": ("subsample", np.arange(sampling.subsamples), {"units": "1", "long_name": "process realisation"}),
+    }
+    for axis in catalog.sweeps:
+        coords[axis.dim] = (axis.dim, axis.values, {"units": axis.spec.unit, "long_name": axis.spec.doc})
+    classes = sorted({c for m in catalog.models for c in m.components})
+    for model_class in classes:
+        names = [m.components[model_class].name if model_class in m.components else "" for m in catalog.models]
+        coords[f"model_{model_class}"] = ("model", names, {"units": "", "long_name": f"partial model of {model_class}"})
+    ds = xr.Dataset(data_vars, coords=coords, attrs=provenance(catalog))
+    for dim in ("sample", "subsample"):
+        if ds.sizes[dim] == 1:
+            ds = ds.isel({dim: 0}, drop=True)
+    return ds
+
+
+def provenance(catalog: Catalog) -> dict[str, str | int]:
+    """Everything needed to rerun a result, as plain attrs."""
+    plugins = catalog.registry.plugin_versions()
+    return {
+        "title": catalog.schema.title,
+        "catalog": catalog.text,
+        "catalog_file": catalog.path or "",
+        "seed": catalog.schema.seed,
+        "modelassess_version": package_version(),
+        "plugins": json.dumps(plugins, sort_keys=True),
+        "Conventions": "CF-1.10",
+    }
+
+
+def check_writable(path: str | os.PathLike[str]) -> Path:
+    """Raise :class:`UserError` unless a file can be created at ``path``."""
+    target = Path(path)
+    if target.is_dir():
+        raise UserError("the output path is a directory", file=str(target), expected="a file name ending in .nc")
+    parent = target.parent if str(target.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create the output directory: {exc.strerror}", file=str(parent)) from None
+    if not os.access(parent, os.W_OK):
+        raise UserError("the output directory is not writable", file=str(parent))
+    return target
+
+
+def write_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
+    """Write ``ds`` to ``path`` atomically: a temporary file, then a rename.
+
+    Nothing appears at ``path`` unless the whole file was written.
+    """
+    target = check_writable(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="netcdf4")
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return target

@@ -1,0 +1,230 @@
+"""Loading models of a vehicle crossing a bridge: the partial models of class ``loading``.
+
+- ``moving_weight``: constant axle forces, no interaction;
+- ``bvi_smooth``: bridge–vehicle interaction on a smooth road (Source I);
+- ``bvi_rough``: bridge–vehicle interaction with road unevenness (Sources I and II).
+
+Responses at the evaluation point: ``DIF_u`` and ``DIF_eps`` (max dynamic /
+max static displacement and top-fibre strain; the strain ratio is a
+curvature ratio, the section depth cancels) and ``acc_norm`` (max |a| / g).
+
+References
+----------
+Thesis §3.1.3 (eq. 3.14 time step), §4.3.1 (DIF definition), §4.3.3 (sources).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+from modelassess import Output, PartialModel, parameter
+from modelassess.batch import Batch
+from modelassess.model import batch_size_of
+
+from modelassess_bridge.bridges import Bearing, EulerBernoulliBeam
+from modelassess_bridge.road import ISO8608Road
+from modelassess_bridge.solver import GRAVITY, Passage, simulate, static_at_position
+from modelassess_bridge.vehicles import Vehicle
+
+OUTPUTS = {
+    "DIF_u": Output("1", "dynamic increment factor of the displacement (max dynamic / max static)"),
+    "DIF_eps": Output("1", "dynamic increment factor of the top-fibre strain (max dynamic / max static)"),
+    "acc_norm": Output("1", "maximum absolute acceleration divided by g"),
+}
+
+
+def time_step_bound(f_max: float, crossing_length: float, speed: np.ndarray, omega_road: float | None) -> np.ndarray:
+    """Largest admissible time step by thesis eq. 3.14 [s].
+
+    Δt ≤ 1/10 · min(1/f_max, L/v, 2π/ω_u): the bridge's highest frequency of
+    interest, the crossing time, and the shortest road period at the upper
+    temporal cut-off ω_u (the thesis prints T_r = v κ_max; the period of the
+    shortest road wave, λ_min / v = 2π/ω_u, is what is meant).
+    """
+    periods = [np.full(np.shape(speed), 1.0 / f_max), crossing_length / np.asarray(speed, dtype=float)]
+    if omega_road is not None:
+        periods.append(np.full(np.shape(speed), 2 * math.pi / omega_road))
+    return 0.1 * np.minimum.reduce(periods)
+
+
+@dataclass(frozen=True)
+class PassageLoading(PartialModel):
+    """Common base of the loading models (one vehicle passage per row)."""
+
+    model_class: ClassVar[str] = "loading"
+    requires: ClassVar[tuple[str, ...]] = ("vehicle", "bridge", "bearing")
+    outputs: ClassVar[Mapping[str, Output]] = OUTPUTS
+    vehicle_dynamics: ClassVar[bool] = True
+
+    speed: float = parameter(25.0, unit="m/s", doc="vehicle speed", gt=0.0)
+    free_vibration: float = parameter(1.0, unit="s", doc="time simulated after the last axle leaves", ge=0.0)
+    max_time_step: float = parameter(0.0, unit="s", doc="largest time step; 0 = thesis eq. 3.14", ge=0.0)
+    f_max: float = parameter(0.0, unit="Hz", doc="highest frequency of interest; 0 = highest mode used", ge=0.0)
+    static_reference: str = parameter(
+        "max_over_positions",
+        unit="",
+        doc="static response of the DIF: max over axle positions, or rear axle at the evaluation point (§4.3.1)",
+        choices=("max_over_positions", "rear_axle_at_point"),
+    )
+
+    # -- pieces -------------------------------------------------------------
+
+    def road(self, batch: Batch) -> ISO8608Road | None:
+        """The road process, for the models that use one."""
+        return None
+
+    def start_position(self) -> float:
+        """Front-axle position at t = 0 [m]."""
+        return 0.0
+
+    def frequency_of_interest(self, bridge_hz: np.ndarray, vehicle: Vehicle) -> float:
+        """f_max of eq. 3.14 [Hz]: the parameter, or the highest bridge mode and vehicle frequency used."""
+        if self.f_max > 0:
+            return self.f_max
+        top = float(np.max(bridge_hz))
+        if self.vehicle_dynamics:
+            top = max(top, float(np.max(vehicle.natural_frequencies())))
+        return top
+
+    def steps(self, passage_duration: np.ndarray, bound: np.ndarray) -> int:
+        """Steps per passage so that every sample's step is within ``bound`` and ``max_time_step``."""
+        dt = bound if self.max_time_step <= 0 else np.minimum(bound, self.max_time_step)
+        return int(np.ceil(np.max(passage_duration / dt)))
+
+    def check_components(self, components: Mapping[str, PartialModel]) -> None:
+        bridge, vehicle = components["bridge"], components["vehicle"]
+        assert isinstance(bridge, EulerBernoulliBeam) and isinstance(vehicle, Vehicle)
+        if self.max_time_step <= 0:
+            return
+        modal = bridge.modal_basis(_scalar_bearing(components["bearing"]))
+        road = components.get("road") if self.name == "bvi_rough" else None
+        omega_u = float(np.max(road.omega_upper)) if isinstance(road, ISO8608Road) else None
+        f_max = self.frequency_of_interest(modal.frequencies_hz, vehicle)
+        bound = time_step_bound(f_max, bridge.total_length(), np.atleast_1d(self.speed), omega_u)
+        if np.any(self.max_time_step > bound):
+            raise ValueError(
+                f"loading.{self.name}.max_time_step = {self.max_time_step:g} s violates thesis eq. 3.14: it must be "
+                f"<= {float(bound.min()):.4g} s (0.1 × min(1/f_max, L/v, 2π/ω_u) with f_max = {f_max:.4g} Hz)"
+            )
+
+    # -- evaluation ---------------------------------------------------------
+
+    def passage(self, batch: Batch) -> Passage:
+        """The batch of passages described by ``batch``."""
+        vehicle = batch.component("vehicle")
+        bridge = batch.component("bridge")
+        assert isinstance(vehicle, Vehicle) and isinstance(bridge, EulerBernoulliBeam)
+        for pm in (bridge, batch.component("bearing")):
+            if batch_size_of(pm) is not None:
+                raise ValueError(f"{pm.key()}: parameters varying over samples are not supported yet")
+        modal = bridge.modal_basis(batch.component("bearing"))  # type: ignore[arg-type]
+        speed = np.broadcast_to(np.asarray(self.speed, dtype=float), (batch.size,)).copy()
+        road_model = self.road(batch)
+        road = road_model.realise(speed, batch.streams.generators("road")) if road_model is not None else None
+        loads = np.broadcast_to(vehicle.static_axle_loads(GRAVITY), (batch.size, vehicle.axle_count))
+        passage = Passage(
+            modal=modal,
+            damping=bridge.modal_damping(modal.omega),
+            evaluation_x=bridge.evaluation_x(),
+            speed=speed,
+            axle_offsets=vehicle.axle_offsets(),
+            axle_loads=loads,
+            start=self.start_position(),
+            free_vibration=self.free_vibration,
+            n_steps=1,
+            vehicle=vehicle if self.vehicle_dynamics else None,
+            road=road,
+        )
+        omega_u = float(road_model.omega_upper) if road_model is not None else None
+        f_max = self.frequency_of_interest(modal.frequencies_hz, vehicle)
+        bound = time_step_bound(f_max, bridge.total_length(), speed, omega_u)
+        return _replace_steps(passage, self.steps(passage.duration(), bound))
+
+    def evaluate(self, batch: Batch) -> dict[str, np.ndarray]:
+        passage = self.passage(batch)
+        result = simulate(passage)
+        if self.static_reference == "rear_axle_at_point":
+            static_u, static_sag = static_at_position(
+                passage.modal, passage.axle_offsets, passage.axle_loads, passage.evaluation_x
+            )
+        else:
+            static_u, static_sag = result.static_max_u, result.static_max_sagging
+        return {
+            "DIF_u": result.max_u / static_u,
+            "DIF_eps": result.max_sagging / static_sag,
+            "acc_norm": result.max_abs_acc / GRAVITY,
+        }
+
+
+def _replace_steps(passage: Passage, n_steps: int) -> Passage:
+    import dataclasses
+
+    return dataclasses.replace(passage, n_steps=n_steps)
+
+
+def _scalar_bearing(bearing: PartialModel) -> Bearing:
+    assert isinstance(bearing, Bearing)
+    return bearing
+
+
+@dataclass(frozen=True)
+class MovingWeight(PassageLoading):
+    """Constant axle forces crossing the bridge; no bridge–vehicle interaction.
+
+    References
+    ----------
+    L. Frýba, *Vibration of Solids and Structures under Moving Loads*, 3rd ed.,
+    Thomas Telford, 1999, ch. 1; thesis §4.3.3 ("moving weight").
+    """
+
+    name: ClassVar[str] = "moving_weight"
+    summary: ClassVar[str] = "constant axle forces, no interaction"
+    references: ClassVar[tuple[str, ...]] = ("Fryba 1999, ch. 1", "thesis §4.3.3")
+    vehicle_dynamics: ClassVar[bool] = False
+
+
+@dataclass(frozen=True)
+class BVISmooth(PassageLoading):
+    """Bridge–vehicle interaction on a smooth road (Source I of thesis §4.3.3).
+
+    References
+    ----------
+    Thesis §3.1.3, eq. 3.12–3.24 (loosely coupled modal Newmark solution).
+    """
+
+    name: ClassVar[str] = "bvi_smooth"
+    summary: ClassVar[str] = "bridge–vehicle interaction, smooth road"
+    references: ClassVar[tuple[str, ...]] = ("thesis §3.1.3, eq. 3.12–3.24",)
+
+
+@dataclass(frozen=True)
+class BVIRough(PassageLoading):
+    """Bridge–vehicle interaction with road unevenness (Sources I and II of thesis §4.3.3).
+
+    The vehicle starts ``run_in`` metres before the bridge at rest on the
+    uneven road, so that it enters the bridge in a dynamic state set by the
+    road rather than by the start.
+
+    References
+    ----------
+    Thesis §3.1.3–3.1.4, eq. 3.12–3.37.
+    """
+
+    name: ClassVar[str] = "bvi_rough"
+    summary: ClassVar[str] = "bridge–vehicle interaction with road unevenness"
+    references: ClassVar[tuple[str, ...]] = ("thesis §3.1.3–3.1.4, eq. 3.12–3.37",)
+    requires: ClassVar[tuple[str, ...]] = ("vehicle", "bridge", "bearing", "road")
+
+    run_in: float = parameter(20.0, unit="m", doc="road travelled before the front axle reaches the bridge", ge=0.0)
+
+    def road(self, batch: Batch) -> ISO8608Road:
+        road = batch.component("road")
+        assert isinstance(road, ISO8608Road)
+        return road
+
+    def start_position(self) -> float:
+        return -self.run_in

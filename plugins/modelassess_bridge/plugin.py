@@ -1,0 +1,60 @@
+"""Hook implementations registering the bridge–vehicle model classes and partial models."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from modelassess import ModelClass, PartialModel, hookimpl
+
+
+class Loading(ModelClass):
+    name: ClassVar[str] = "loading"
+    summary: ClassVar[str] = "how a crossing vehicle loads the bridge (thesis §4.3.3)"
+    neutral: ClassVar[str | None] = "moving_weight"
+
+
+class VehicleClass(ModelClass):
+    name: ClassVar[str] = "vehicle"
+    summary: ClassVar[str] = "sprung-mass vehicle models in the pitch plane (thesis §3.1.1)"
+
+
+class BridgeClass(ModelClass):
+    name: ClassVar[str] = "bridge"
+    summary: ClassVar[str] = "bridge superstructure (thesis §3.1.2, §4.2.1)"
+
+
+class BearingClass(ModelClass):
+    name: ClassVar[str] = "bearing"
+    summary: ClassVar[str] = "superstructure–substructure coupling at the supports (thesis §3.2)"
+    neutral: ClassVar[str | None] = "pinned"
+
+
+class RoadClass(ModelClass):
+    name: ClassVar[str] = "road"
+    summary: ClassVar[str] = "road unevenness as a random process (thesis §3.1.4)"
+
+
+@hookimpl
+def modelassess_register_model_classes() -> list[type[ModelClass]]:
+    return [Loading, VehicleClass, BridgeClass, BearingClass, RoadClass]
+
+
+@hookimpl
+def modelassess_register_partial_models() -> list[type[PartialModel]]:
+    from modelassess_bridge.bridges import (
+        ElastomericBearing,
+        ElastomericBearingEN1337,
+        EulerBernoulliBeam,
+        PinnedBearing,
+    )
+    from modelassess_bridge.loading import BVIRough, BVISmooth, MovingWeight
+    from modelassess_bridge.road import ISO8608Road
+    from modelassess_bridge.vehicles import QuarterTruck2DOF, TractorSemitrailer8DOF
+
+    return [
+        MovingWeight, BVISmooth, BVIRough,
+        QuarterTruck2DOF, TractorSemitrailer8DOF,
+        EulerBernoulliBeam,
+        PinnedBearing, ElastomericBearing, ElastomericBearingEN1337,
+        ISO8608Road,
+    ]

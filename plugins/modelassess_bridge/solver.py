@@ -1,0 +1,271 @@
+"""Batched bridge–vehicle passages: modal superposition with the loosely coupled Newmark-β scheme.
+
+Every array carries a leading sample axis ``S``: speeds, vehicle parameters and
+road profiles differ per sample, and the whole batch is integrated at once,
+one vectorised update per time step.  Each sample has its own time step
+``dt_s = duration_s / n_steps`` so that all passages take the same number of
+steps.
+
+Sign convention: displacements positive downward (bridge, vehicle, road).
+Tyre force on the bridge (eq. 3.4, 3.7, 3.13):
+``F_i = P_i + k_ti (y_ci − w_i) + c_ti (ẏ_ci − ẇ_i)`` with the ground under the
+tyre ``w_i = y_b(x_i) + r(x_i)`` and its rate
+``ẇ_i = Σ φ_n(x_i) ż_n + v Σ φ_n'(x_i) z_n + v r'(x_i)``.
+
+Scheme (thesis §3.1.3, Solution II): at step k+1 the ground under the tyres is
+estimated from the bridge state of step k (non-iterative), the vehicle is
+advanced by Newmark, the tyre forces are formed, and the bridge modal
+equations (eq. 3.23) are advanced by Newmark with the same forces.
+
+References
+----------
+Thesis eq. 3.12–3.24; N. M. Newmark, "A method of computation for structural
+dynamics", J. Eng. Mech. Div. ASCE 85 (1959) 67–94 (β = 1/4, γ = 1/2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from modelassess_bridge.beam import ModalBasis
+from modelassess_bridge.road import RoadRealisation
+from modelassess_bridge.vehicles import Vehicle
+
+GRAVITY = 9.81  # [m/s^2]
+BETA, GAMMA = 0.25, 0.5  # average-acceleration Newmark (eq. 3.15)
+_CHUNK = 64  # time steps whose contact geometry is precomputed at once
+
+
+@dataclass(frozen=True)
+class Passage:
+    """Everything that defines a batch of passages.
+
+    Attributes
+    ----------
+    modal : ModalBasis
+        Bridge modes (shared by the batch).
+    damping : ndarray, shape (N,)
+        Modal damping ratios [1].
+    evaluation_x : float
+        Where responses are taken [m].
+    speed : ndarray, shape (S,)
+        Vehicle speed [m/s].
+    axle_offsets : ndarray, shape (A,)
+        Distance of each axle behind the front axle [m].
+    axle_loads : ndarray, shape (S, A)
+        Static axle loads [N].
+    start : float
+        Front-axle position at t = 0 [m] (negative: run-in before the bridge).
+    free_vibration : float
+        Time simulated after the last axle has left the bridge [s].
+    n_steps : int
+        Time steps per passage.
+    vehicle : Vehicle or None
+        The sprung-mass model; None for the moving-weight model (constant forces).
+    road : RoadRealisation or None
+        Road unevenness per sample; None for a smooth road.
+    """
+
+    modal: ModalBasis
+    damping: np.ndarray
+    evaluation_x: float
+    speed: np.ndarray
+    axle_offsets: np.ndarray
+    axle_loads: np.ndarray
+    start: float
+    free_vibration: float
+    n_steps: int
+    vehicle: Vehicle | None = None
+    road: RoadRealisation | None = None
+
+    @property
+    def size(self) -> int:
+        return int(np.shape(self.speed)[0])
+
+    def duration(self) -> np.ndarray:
+        """Simulated time per sample [s]: run-in, crossing, free vibration."""
+        travel = self.modal.total_length - self.start + float(np.max(self.axle_offsets))
+        return travel / self.speed + self.free_vibration
+
+    def time_step(self) -> np.ndarray:
+        """Time step per sample [s]."""
+        return self.duration() / self.n_steps
+
+    def axle_positions(self, t: np.ndarray) -> np.ndarray:
+        """Axle positions [m] at times ``t`` (shape (S, T)) → (S, T, A)."""
+        front = self.start + self.speed[:, None] * t
+        return front[..., None] - self.axle_offsets
+
+
+@dataclass(frozen=True)
+class PassageResult:
+    """Maxima of one batch of passages (arrays over samples).
+
+    ``u`` is the displacement [m], ``curvature`` d²w/dx² [1/m] (negative when
+    sagging), ``acc`` the acceleration [m/s²], all at the evaluation point.
+    Static values use the same modes and evaluation point as the dynamic ones.
+    """
+
+    max_u: np.ndarray
+    max_sagging: np.ndarray  # max of −curvature [1/m]
+    max_abs_acc: np.ndarray
+    static_max_u: np.ndarray
+    static_max_sagging: np.ndarray
+    history: dict[str, np.ndarray] | None = None
+
+
+def _newmark_constants(dt: np.ndarray) -> tuple[np.ndarray, ...]:
+    a0 = 1.0 / (BETA * dt**2)
+    a1 = GAMMA / (BETA * dt)
+    a2 = 1.0 / (BETA * dt)
+    a3 = 1.0 / (2 * BETA) - 1.0
+    a4 = GAMMA / BETA - 1.0
+    a5 = dt * (GAMMA / (2 * BETA) - 1.0)
+    return a0, a1, a2, a3, a4, a5
+
+
+def _batched(array: np.ndarray, size: int, core_ndim: int) -> np.ndarray:
+    array = np.asarray(array, dtype=float)
+    return np.broadcast_to(array, (size, *array.shape[array.ndim - core_ndim :]))
+
+
+def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
+    """Integrate a batch of passages with the loosely coupled modal Newmark scheme.
+
+    Parameters
+    ----------
+    passage
+        The batch definition.
+    keep_history
+        Also return time histories (``t``, ``u``, ``acc``, ``curvature``,
+        ``u_static``, ``force`` per axle) — memory O(S × n_steps).
+
+    Returns
+    -------
+    PassageResult
+    """
+    p = passage
+    S, N, A = p.size, p.modal.n_modes, len(p.axle_offsets)
+    omega = p.modal.omega
+    zeta = np.asarray(p.damping, dtype=float)
+    dt = p.time_step()
+    a0, a1, a2, a3, a4, a5 = (np.broadcast_to(c, dt.shape)[:, None] for c in _newmark_constants(dt))  # (S, 1)
+    c_b = 2 * zeta * omega
+    k_hat_b = omega**2 + a0 + a1 * c_b  # (S, N)
+
+    phi_e = p.modal.shape(np.array(p.evaluation_x))  # (N,)
+    kappa_e = p.modal.curvature(np.array(p.evaluation_x))
+    loads = _batched(p.axle_loads, S, 1)  # (S, A)
+    speed = p.speed[:, None]
+
+    q = np.zeros((S, N))
+    qd = np.zeros((S, N))
+    qdd = np.zeros((S, N))
+
+    coupled = p.vehicle is not None
+    if coupled:
+        veh = p.vehicle
+        M = _batched(veh.mass_matrix(), S, 2)
+        C = _batched(veh.damping_matrix(), S, 2)
+        K = _batched(veh.stiffness_matrix(), S, 2)
+        kt = _batched(veh.tyre_stiffness(), S, 1)
+        ct = _batched(veh.tyre_damping(), S, 1)
+        contact = np.asarray(veh.contact_dofs)
+        D = M.shape[-1]
+        a0v, a1v = a0[:, :, None], a1[:, :, None]
+        k_hat_inv = np.linalg.inv(K + a0v * M + a1v * C)  # (S, D, D)
+        y = np.zeros((S, D))
+        yd = np.zeros((S, D))
+        ydd = np.zeros((S, D))
+
+    max_u = np.full(S, -np.inf)
+    max_sag = np.full(S, -np.inf)
+    max_acc = np.zeros(S)
+    st_u = np.full(S, -np.inf)
+    st_sag = np.full(S, -np.inf)
+    hist = {k: np.empty((S, p.n_steps + 1)) for k in ("u", "acc", "curvature", "u_static")} if keep_history else None
+    if keep_history:
+        hist["force"] = np.empty((S, p.n_steps + 1, A))
+
+    steps = np.arange(p.n_steps + 1)
+    for c0 in range(0, p.n_steps + 1, _CHUNK):
+        js = steps[c0 : c0 + _CHUNK]
+        t = dt[:, None] * js  # (S, T)
+        x = p.axle_positions(t)  # (S, T, A)
+        phi = p.modal.shape(x)  # (S, T, A, N)
+        dphi = p.modal.slope(x)
+        q_static = np.einsum("stan,sa->stn", phi, loads) / omega**2
+        u_static = q_static @ phi_e
+        sag_static = -(q_static @ kappa_e)
+        np.maximum(st_u, u_static.max(axis=1), out=st_u)
+        np.maximum(st_sag, sag_static.max(axis=1), out=st_sag)
+        if coupled and p.road is not None:
+            r = p.road.elevation(x)
+            rd = p.road.slope(x) * speed[..., None]
+        for k, j in enumerate(js):
+            ph, dph = phi[:, k], dphi[:, k]  # (S, A, N)
+            if coupled:
+                # ground under the tyres, estimated from the bridge state of the previous step
+                w = np.einsum("san,sn->sa", ph, q)
+                wd = np.einsum("san,sn->sa", ph, qd) + speed * np.einsum("san,sn->sa", dph, q)
+                if p.road is not None:
+                    w = w + r[:, k]
+                    wd = wd + rd[:, k]
+                f_v = np.zeros((S, D))
+                f_v[:, contact] = kt * w + ct * wd
+                if j == 0:  # at rest on the (uneven) ground: K y = K_t w
+                    f_st = np.zeros((S, D))
+                    f_st[:, contact] = kt * w
+                    y = np.linalg.solve(K, f_st[..., None])[..., 0]
+                    ydd = np.linalg.solve(M, (f_v - np.einsum("sij,sj->si", K, y))[..., None])[..., 0]
+                else:
+                    rhs = (
+                        f_v
+                        + np.einsum("sij,sj->si", M, a0 * y + a2 * yd + a3 * ydd)
+                        + np.einsum("sij,sj->si", C, a1 * y + a4 * yd + a5 * ydd)
+                    )
+                    y_new = np.einsum("sij,sj->si", k_hat_inv, rhs)
+                    ydd_new = a0 * (y_new - y) - a2 * yd - a3 * ydd
+                    yd = yd + dt[:, None] * ((1 - GAMMA) * ydd + GAMMA * ydd_new)
+                    y, ydd = y_new, ydd_new
+                force = loads + kt * (y[:, contact] - w) + ct * (yd[:, contact] - wd)
+            else:
+                force = loads
+            f_b = np.einsum("san,sa->sn", ph, force)
+            if j == 0:
+                qdd = f_b - c_b * qd - omega**2 * q
+            else:
+                rhs_b = f_b + a0 * q + a2 * qd + a3 * qdd + c_b * (a1 * q + a4 * qd + a5 * qdd)
+                q_new = rhs_b / k_hat_b
+                qdd_new = a0 * (q_new - q) - a2 * qd - a3 * qdd
+                qd = qd + dt[:, None] * ((1 - GAMMA) * qdd + GAMMA * qdd_new)
+                q, qdd = q_new, qdd_new
+            u = q @ phi_e
+            sag = -(q @ kappa_e)
+            acc = qdd @ phi_e
+            np.maximum(max_u, u, out=max_u)
+            np.maximum(max_sag, sag, out=max_sag)
+            np.maximum(max_acc, np.abs(acc), out=max_acc)
+            if hist is not None:
+                hist["u"][:, j], hist["acc"][:, j], hist["curvature"][:, j] = u, acc, -sag
+                hist["u_static"][:, j] = u_static[:, k]
+                hist["force"][:, j] = force
+    if hist is not None:
+        hist["t"] = dt[:, None] * steps
+    return PassageResult(max_u, max_sag, max_acc, st_u, st_sag, hist)
+
+
+def static_at_position(modal: ModalBasis, axle_offsets: np.ndarray, loads: np.ndarray, evaluation_x: float,
+                       axle: int = -1) -> tuple[np.ndarray, np.ndarray]:
+    """Static displacement [m] and sagging curvature [1/m] at ``evaluation_x`` with ``axle`` placed there.
+
+    The thesis's reference for the 8DOF DIF: the rear axle at the evaluation
+    point (§4.3.1).  Same modes as the dynamic solution.
+    """
+    offsets = np.asarray(axle_offsets, dtype=float)
+    x = evaluation_x + offsets[axle] - offsets  # front axle position so that `axle` sits at evaluation_x
+    q = modal.modal_static(np.broadcast_to(x, np.shape(loads)), loads)
+    xe = np.array(evaluation_x)
+    return q @ modal.shape(xe), -(q @ modal.curvature(xe))
