@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
-from modelassess.model import PartialModel, parameter
 
+from modelassess.model import PartialModel, parameter
 from modelassess_bridge.beam import ModalBasis, Support, modal_analysis, rayleigh_coefficients, rayleigh_modal_damping
 
 # Restoring-moment factor K_s of EN 1337-3 against b'/a' (DESIGN.md §5); the last point stands for long strips.

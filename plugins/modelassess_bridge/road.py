@@ -31,8 +31,9 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from modelassess.model import PartialModel, parameter
 from numpy.typing import ArrayLike
+
+from modelassess.model import PartialModel, parameter
 
 #: ISO 8608 class -> geometric-mean G_d(n0) [m^3], n in cycles/m, n0 = 0.1 cycles/m.
 ISO8608_CLASSES: dict[str, float] = {c: 16e-6 * 4.0**i for i, c in enumerate("ABCDEFGH")}

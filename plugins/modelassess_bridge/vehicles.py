@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+
 from modelassess.model import PartialModel, parameter
 
 _AXLES = ("steer", "drive", "tridem1", "tridem2", "tridem3")

@@ -8,6 +8,7 @@ Thomas Telford, 1999, §1.3 (damped beam, modal series of the exact modes).
 
 import numpy as np
 import pytest
+
 from modelassess_bridge.bridges import EulerBernoulliBeam, PinnedBearing
 from modelassess_bridge.solver import Passage, simulate
 

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 import scipy.optimize
+
 from modelassess_bridge.beam import (
     ModalBasis,
     Support,

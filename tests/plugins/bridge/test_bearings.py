@@ -8,6 +8,7 @@ import pickle
 
 import numpy as np
 import pytest
+
 from modelassess_bridge.bridges import (
     ElastomericBearing,
     ElastomericBearingEN1337,

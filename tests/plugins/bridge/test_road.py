@@ -7,10 +7,11 @@ import math
 
 import numpy as np
 import pytest
+from scipy import signal, stats
+
 from modelassess.model import row
 from modelassess_bridge import road
 from modelassess_bridge.road import ISO8608_CLASSES, ISO8608Road, iso8608_psd, reference_psd_rad
-from scipy import signal, stats
 
 
 def rngs(n: int, seed: int = 2024) -> list[np.random.Generator]:

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+
 from modelassess.model import batch_size_of, row
 from modelassess_bridge.vehicles import QuarterTruck2DOF, TractorSemitrailer8DOF, Vehicle
 
