@@ -56,11 +56,19 @@ class Batch:
         Chosen partial model per model class of the global model.
     streams : RowStreams
         Random streams, one per row.
+    responses : tuple of str
+        The responses the run keeps; a model may skip work for the others
+        (empty: all of its outputs).
     """
 
     size: int
     components: Mapping[str, PartialModel]
     streams: RowStreams
+    responses: tuple[str, ...] = ()
+
+    def wants(self, response: str) -> bool:
+        """Whether ``response`` is asked for."""
+        return not self.responses or response in self.responses
 
     def component(self, model_class: str) -> PartialModel:
         """The chosen partial model of ``model_class``."""

@@ -73,7 +73,7 @@ def evaluate_model(catalog: Catalog, model: GlobalModel) -> dict[str, np.ndarray
         rows = slice(start, min(start + sampling.block_size, layout.size))
         components = {c: _rows(pm, varying[c], rows) for c, pm in model.components.items()}
         streams = RowStreams(catalog.schema.seed, layout.sample[rows], layout.subsample[rows])
-        batch = Batch(rows.stop - rows.start, components, streams)
+        batch = Batch(rows.stop - rows.start, components, streams, catalog.responses)
         result = components[model.root].evaluate(batch)
         for name in catalog.responses:
             out[name][rows] = np.asarray(result[name], dtype=float)

@@ -202,6 +202,14 @@ class PartialModel:
     is_process : bool
         True for a random process (sub-sampled per parameter sample); it
         draws from ``batch.streams.generators(model_class)``.
+    conformance_vary : tuple of str
+        Float parameters that the conformance suite (:mod:`modelassess.testing`)
+        varies over the rows of a batch to compare batch and row-by-row evaluation.
+    conformance_overrides : mapping of str to mapping
+        Parameter overrides by model class (this one's and its components')
+        that keep the conformance suite's evaluations cheap, e.g. few modes.
+    xfail_checks : mapping of str to str
+        Conformance checks expected to fail, by check name, with the reason.
     """
 
     model_class: ClassVar[str]
@@ -212,6 +220,9 @@ class PartialModel:
     outputs: ClassVar[Mapping[str, Output]] = {}
     presets: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
     is_process: ClassVar[bool] = False
+    conformance_vary: ClassVar[tuple[str, ...]] = ()
+    conformance_overrides: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
+    xfail_checks: ClassVar[Mapping[str, str]] = {}
 
     @classmethod
     def parameter_specs(cls) -> tuple[ParameterSpec, ...]:

@@ -165,9 +165,11 @@ def load_registry(modules: Iterable[str] = (), *, entry_points: bool = True) -> 
                 broken[ep.name] = f"{type(exc).__name__}: {exc}"
                 warnings.warn(f"modelassess plugin {ep.name!r} failed to load: {exc}", PluginWarning, stacklevel=2)
                 continue
-            pm.register(plugin, name=ep.name)
+            name = pm.get_name(plugin) if pm.is_registered(plugin) else ep.name  # also named explicitly
+            if name == ep.name:
+                pm.register(plugin, name=ep.name)
             if ep.dist is not None:
-                distributions[ep.name] = (ep.dist.metadata["name"], ep.dist.version)
+                distributions[name] = (ep.dist.metadata["name"], ep.dist.version)
     pm.check_pending()
     registry = Registry(manager=pm, broken=broken, distributions=distributions)
     registry._collect()

@@ -134,13 +134,34 @@ class ModalBasis:
             value = np.array(getattr(self, name), dtype=float)
             value.setflags(write=False)
             object.__setattr__(self, name, value)
-        if self.modes.shape != (self.omega.size, self.node_x.size, 2):
-            raise ValueError(f"modes has shape {self.modes.shape}, expected {(self.omega.size, self.node_x.size, 2)}")
+        expected = (*self.omega.shape, self.node_x.size, 2)
+        if self.omega.ndim not in (1, 2) or self.modes.shape != expected:
+            raise ValueError(f"modes has shape {self.modes.shape}, expected {expected}")
+
+    @classmethod
+    def stack(cls, bases: Sequence[ModalBasis]) -> ModalBasis:
+        """One basis per sample: ``omega`` (S, N), ``modes`` (S, N, nn, 2) (same mesh and N).
+
+        Evaluations then take ``x`` of shape ``(S, ...)``: row s of ``x`` uses basis s.
+        """
+        node_x = bases[0].node_x
+        if any(b.node_x.shape != node_x.shape or not np.array_equal(b.node_x, node_x) for b in bases):
+            raise ValueError("stacked modal bases must share one mesh")
+        return cls(node_x, np.stack([b.omega for b in bases]), np.stack([b.modes for b in bases]))
+
+    def row(self, index: int) -> ModalBasis:
+        """The basis of one sample (itself when not batched)."""
+        return ModalBasis(self.node_x, self.omega[index], self.modes[index]) if self.batched else self
+
+    @property
+    def batched(self) -> bool:
+        """Whether the basis holds one set of modes per sample."""
+        return self.omega.ndim == 2
 
     @property
     def n_modes(self) -> int:
         """Number of modes N."""
-        return self.omega.size
+        return self.omega.shape[-1]
 
     @property
     def total_length(self) -> float:
@@ -154,16 +175,23 @@ class ModalBasis:
 
     def _evaluate(self, x: np.ndarray, derivative: int, element_shift: int = 0) -> np.ndarray:
         x = np.asarray(x, dtype=float)
-        flat = x.ravel()
+        if self.batched:
+            if x.ndim == 0 or x.shape[0] != self.omega.shape[0]:
+                raise ValueError(f"a batched basis of {self.omega.shape[0]} samples needs x of shape (S, ...)")
+            flat = x.reshape(x.shape[0], -1)
+            nodal = self.modes.transpose(0, 2, 3, 1)  # (S, nn, 2, N)
+        else:
+            flat = x.reshape(1, -1)
+            nodal = self.modes.transpose(1, 2, 0)[None]  # (1, nn, 2, N)
         inside = (flat >= self.node_x[0]) & (flat <= self.node_x[-1])
         e = np.clip(np.searchsorted(self.node_x, flat, side="right") - 1 - element_shift, 0, self.node_x.size - 2)
         h = self.node_x[e + 1] - self.node_x[e]
         xi = np.clip((flat - self.node_x[e]) / h, 0.0, 1.0) if element_shift == 0 else np.ones_like(flat)
-        n1, n2, n3, n4 = _hermite(xi, h, derivative)
-        nodal = self.modes.transpose(1, 2, 0)  # (nn, 2, N)
-        out = (n1[:, None] * nodal[e, 0] + n2[:, None] * nodal[e, 1]
-               + n3[:, None] * nodal[e + 1, 0] + n4[:, None] * nodal[e + 1, 1])
-        out *= inside[:, None]
+        n1, n2, n3, n4 = (n[..., None] for n in _hermite(xi, h, derivative))
+        rows = np.arange(nodal.shape[0])[:, None]
+        left, right = nodal[rows, e], nodal[rows, e + 1]  # (S, P, 2, N)
+        out = n1 * left[..., 0, :] + n2 * left[..., 1, :] + n3 * right[..., 0, :] + n4 * right[..., 1, :]
+        out *= inside[..., None]
         return out.reshape(*x.shape, self.n_modes)
 
     def shape(self, x: np.ndarray) -> np.ndarray:
@@ -184,9 +212,8 @@ class ModalBasis:
         at_node = np.isin(x, self.node_x[1:-1])
         if not np.any(at_node):
             return right
-        left = self._evaluate(x[at_node], 2, element_shift=1)
-        right[at_node] = 0.5 * (right[at_node] + left)
-        return right
+        left = self._evaluate(x, 2, element_shift=1)
+        return np.where(at_node[..., None], 0.5 * (right + left), right)
 
     def modal_static(self, x_load: np.ndarray, loads: np.ndarray) -> np.ndarray:
         """Static modal coordinates ``q_n = Σ_i φ_n(x_i) P_i / ω_n²`` [kg^1/2 m].
@@ -210,7 +237,8 @@ class ModalBasis:
         """
         x_load, loads = np.broadcast_arrays(np.asarray(x_load, dtype=float), np.asarray(loads, dtype=float))
         generalised = np.einsum("...an,...a->...n", self.shape(x_load), loads)
-        return generalised / self.omega**2
+        omega = self.omega if not self.batched else self.omega.reshape(-1, *[1] * (generalised.ndim - 2), self.n_modes)
+        return generalised / omega**2
 
 
 def _mesh(spans: Sequence[float], elements_per_span: int) -> np.ndarray:

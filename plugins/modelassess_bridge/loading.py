@@ -18,14 +18,16 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 from modelassess import Output, PartialModel, parameter
 from modelassess.batch import Batch
-from modelassess.model import batch_size_of
+from modelassess.model import batch_size_of, row
+from modelassess_bridge.beam import ModalBasis
 
 from modelassess_bridge.bridges import Bearing, EulerBernoulliBeam
+from modelassess_bridge.peaks import crossing_peaks
 from modelassess_bridge.road import ISO8608Road
 from modelassess_bridge.solver import GRAVITY, Passage, simulate, static_at_position
 from modelassess_bridge.vehicles import Vehicle
@@ -34,10 +36,13 @@ OUTPUTS = {
     "DIF_u": Output("1", "dynamic increment factor of the displacement (max dynamic / max static)"),
     "DIF_eps": Output("1", "dynamic increment factor of the top-fibre strain (max dynamic / max static)"),
     "acc_norm": Output("1", "maximum absolute acceleration divided by g"),
+    "n_peaks": Output("1", "number of local maxima of the mid-span displacement during the crossing"),
+    "largest_peak": Output("1", "which local maximum (1-based) of the displacement during the crossing is largest"),
 }
+PEAK_OUTPUTS = ("n_peaks", "largest_peak")
 
 
-def time_step_bound(f_max: float, crossing_length: float, speed: np.ndarray, omega_road: float | None) -> np.ndarray:
+def time_step_bound(f_max: float | np.ndarray, crossing_length: float, speed: np.ndarray, omega_road: float | None) -> np.ndarray:
     """Largest admissible time step by thesis eq. 3.14 [s].
 
     Δt ≤ 1/10 · min(1/f_max, L/v, 2π/ω_u): the bridge's highest frequency of
@@ -45,7 +50,7 @@ def time_step_bound(f_max: float, crossing_length: float, speed: np.ndarray, ome
     temporal cut-off ω_u (the thesis prints T_r = v κ_max; the period of the
     shortest road wave, λ_min / v = 2π/ω_u, is what is meant).
     """
-    periods = [np.full(np.shape(speed), 1.0 / f_max), crossing_length / np.asarray(speed, dtype=float)]
+    periods = [np.broadcast_to(1.0 / np.asarray(f_max), np.shape(speed)), crossing_length / np.asarray(speed, dtype=float)]
     if omega_road is not None:
         periods.append(np.full(np.shape(speed), 2 * math.pi / omega_road))
     return 0.1 * np.minimum.reduce(periods)
@@ -59,6 +64,10 @@ class PassageLoading(PartialModel):
     requires: ClassVar[tuple[str, ...]] = ("vehicle", "bridge", "bearing")
     outputs: ClassVar[Mapping[str, Output]] = OUTPUTS
     vehicle_dynamics: ClassVar[bool] = True
+    conformance_vary: ClassVar[tuple[str, ...]] = ("speed",)
+    conformance_overrides: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "loading": {"f_max": 5.0, "free_vibration": 0.5}, "bridge": {"n_modes": 2}, "road": {"delta_omega": 1.0},
+    }
 
     speed: float = parameter(25.0, unit="m/s", doc="vehicle speed", gt=0.0)
     free_vibration: float = parameter(1.0, unit="s", doc="time simulated after the last axle leaves", ge=0.0)
@@ -81,19 +90,19 @@ class PassageLoading(PartialModel):
         """Front-axle position at t = 0 [m]."""
         return 0.0
 
-    def frequency_of_interest(self, bridge_hz: np.ndarray, vehicle: Vehicle) -> float:
-        """f_max of eq. 3.14 [Hz]: the parameter, or the highest bridge mode and vehicle frequency used."""
+    def frequency_of_interest(self, bridge_hz: np.ndarray, vehicle: Vehicle) -> np.ndarray:
+        """f_max of eq. 3.14 [Hz] per row: the parameter, or the highest bridge mode and vehicle frequency used."""
         if self.f_max > 0:
-            return self.f_max
-        top = float(np.max(bridge_hz))
+            return np.asarray(self.f_max, dtype=float)
+        top = np.max(bridge_hz, axis=-1)
         if self.vehicle_dynamics:
-            top = max(top, float(np.max(vehicle.natural_frequencies())))
+            top = np.maximum(top, np.max(vehicle.natural_frequencies(), axis=-1))
         return top
 
-    def steps(self, passage_duration: np.ndarray, bound: np.ndarray) -> int:
-        """Steps per passage so that every sample's step is within ``bound`` and ``max_time_step``."""
+    def steps(self, passage_duration: np.ndarray, bound: np.ndarray) -> np.ndarray:
+        """Steps of each passage so that its step is within ``bound`` and ``max_time_step`` (per sample)."""
         dt = bound if self.max_time_step <= 0 else np.minimum(bound, self.max_time_step)
-        return int(np.ceil(np.max(passage_duration / dt)))
+        return np.ceil(passage_duration / dt).astype(int)
 
     def check_components(self, components: Mapping[str, PartialModel]) -> None:
         bridge, vehicle = components["bridge"], components["vehicle"]
@@ -108,7 +117,7 @@ class PassageLoading(PartialModel):
         if np.any(self.max_time_step > bound):
             raise ValueError(
                 f"loading.{self.name}.max_time_step = {self.max_time_step:g} s violates thesis eq. 3.14: it must be "
-                f"<= {float(bound.min()):.4g} s (0.1 × min(1/f_max, L/v, 2π/ω_u) with f_max = {f_max:.4g} Hz)"
+                f"<= {float(bound.min()):.4g} s (0.1 × min(1/f_max, L/v, 2π/ω_u) with f_max = {float(np.max(f_max)):.4g} Hz)"
             )
 
     # -- evaluation ---------------------------------------------------------
@@ -118,10 +127,7 @@ class PassageLoading(PartialModel):
         vehicle = batch.component("vehicle")
         bridge = batch.component("bridge")
         assert isinstance(vehicle, Vehicle) and isinstance(bridge, EulerBernoulliBeam)
-        for pm in (bridge, batch.component("bearing")):
-            if batch_size_of(pm) is not None:
-                raise ValueError(f"{pm.key()}: parameters varying over samples are not supported yet")
-        modal = bridge.modal_basis(batch.component("bearing"))  # type: ignore[arg-type]
+        modal = row_modal_basis(bridge, batch.component("bearing"), batch.size)  # type: ignore[arg-type]
         speed = np.broadcast_to(np.asarray(self.speed, dtype=float), (batch.size,)).copy()
         road_model = self.road(batch)
         road = road_model.realise(speed, batch.streams.generators("road")) if road_model is not None else None
@@ -146,21 +152,48 @@ class PassageLoading(PartialModel):
 
     def evaluate(self, batch: Batch) -> dict[str, np.ndarray]:
         passage = self.passage(batch)
-        result = simulate(passage)
+        peaks = any(batch.wants(name) for name in PEAK_OUTPUTS)
+        result = simulate(passage, keep_history=peaks)
         if self.static_reference == "rear_axle_at_point":
             static_u, static_sag = static_at_position(
                 passage.modal, passage.axle_offsets, passage.axle_loads, passage.evaluation_x
             )
         else:
             static_u, static_sag = result.static_max_u, result.static_max_sagging
-        return {
+        out = {
             "DIF_u": result.max_u / static_u,
             "DIF_eps": result.max_sagging / static_sag,
             "acc_norm": result.max_abs_acc / GRAVITY,
         }
+        if peaks:
+            assert result.history is not None
+            t_on = -passage.start / passage.speed
+            t_off = (passage.modal.total_length - passage.start + np.max(passage.axle_offsets)) / passage.speed
+            out["n_peaks"], out["largest_peak"] = crossing_peaks(
+                result.history["t"], result.history["u"], t_on, t_off, result.static_max_u
+            )
+        return out
 
 
-def _replace_steps(passage: Passage, n_steps: int) -> Passage:
+def row_modal_basis(bridge: EulerBernoulliBeam, bearing: Bearing, size: int) -> ModalBasis:
+    """The modes of ``bridge`` on ``bearing``: shared, or one set per row when their parameters vary over rows.
+
+    Each distinct parameter set is analysed once (thesis §5.4.2: uncertain bearing stiffnesses).
+    """
+    if batch_size_of(bridge) is None and batch_size_of(bearing) is None:
+        return bridge.modal_basis(bearing)
+    cache: dict[tuple, ModalBasis] = {}
+    bases = []
+    for i in range(size):
+        b, s = row(bridge, i), row(bearing, i)
+        key = (tuple(b.parameter_values().items()), type(s), tuple(s.parameter_values().items()))
+        if key not in cache:
+            cache[key] = b.modal_basis(s)  # type: ignore[arg-type]
+        bases.append(cache[key])
+    return ModalBasis.stack(bases)
+
+
+def _replace_steps(passage: Passage, n_steps: np.ndarray) -> Passage:
     import dataclasses
 
     return dataclasses.replace(passage, n_steps=n_steps)

@@ -27,8 +27,9 @@ from modelassess_bridge.solver import Passage, PassageResult
 
 
 def _one_sample(p: Passage, s: int, n_eval: int, rtol: float) -> tuple[float, float, float, float, float]:
-    modal, omega = p.modal, p.modal.omega
-    c_b = 2 * np.asarray(p.damping) * omega
+    modal = p.modal.row(s)
+    omega = modal.omega
+    c_b = 2 * np.broadcast_to(p.damping, (p.size, modal.n_modes))[s] * omega
     v = float(p.speed[s])
     loads = np.broadcast_to(p.axle_loads, (p.size, len(p.axle_offsets)))[s]
     offsets = np.asarray(p.axle_offsets, dtype=float)

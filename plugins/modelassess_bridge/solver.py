@@ -2,9 +2,10 @@
 
 Every array carries a leading sample axis ``S``: speeds, vehicle parameters and
 road profiles differ per sample, and the whole batch is integrated at once,
-one vectorised update per time step.  Each sample has its own time step
-``dt_s = duration_s / n_steps`` so that all passages take the same number of
-steps.
+one vectorised update per time step.  Each sample has its own number of
+steps ``n_s`` and time step ``dt_s = duration_s / n_s``, both set by the
+sample alone, so a sample's result does not depend on the batch it is in;
+samples that finish early are held while the others go on.
 
 Sign convention: displacements positive downward (bridge, vehicle, road).
 Tyre force on the bridge (eq. 3.4, 3.7, 3.13):
@@ -15,7 +16,11 @@ tyre ``w_i = y_b(x_i) + r(x_i)`` and its rate
 Scheme (thesis §3.1.3, Solution II): at step k+1 the ground under the tyres is
 estimated from the bridge state of step k (non-iterative), the vehicle is
 advanced by Newmark, the tyre forces are formed, and the bridge modal
-equations (eq. 3.23) are advanced by Newmark with the same forces.
+equations (eq. 3.23) are advanced by Newmark with the same forces.  The
+estimate is the second-order Taylor prediction ``z_k + Δt ż_k + Δt²/2 z̈_k``
+of the modal coordinates rather than ``z_k`` itself: still one pass per step,
+but the coupling error falls from first to second order in Δt (measured
+against the coupled reference in ``tests/validation/test_bvi_reference.py``).
 
 References
 ----------
@@ -45,8 +50,8 @@ class Passage:
     Attributes
     ----------
     modal : ModalBasis
-        Bridge modes (shared by the batch).
-    damping : ndarray, shape (N,)
+        Bridge modes, shared by the batch or one set per sample (``ModalBasis.stack``).
+    damping : ndarray, shape (N,) or (S, N)
         Modal damping ratios [1].
     evaluation_x : float
         Where responses are taken [m].
@@ -60,8 +65,8 @@ class Passage:
         Front-axle position at t = 0 [m] (negative: run-in before the bridge).
     free_vibration : float
         Time simulated after the last axle has left the bridge [s].
-    n_steps : int
-        Time steps per passage.
+    n_steps : int or ndarray of int, shape (S,)
+        Time steps of each passage.
     vehicle : Vehicle or None
         The sprung-mass model; None for the moving-weight model (constant forces).
     road : RoadRealisation or None
@@ -76,7 +81,7 @@ class Passage:
     axle_loads: np.ndarray
     start: float
     free_vibration: float
-    n_steps: int
+    n_steps: int | np.ndarray
     vehicle: Vehicle | None = None
     road: RoadRealisation | None = None
 
@@ -91,7 +96,11 @@ class Passage:
 
     def time_step(self) -> np.ndarray:
         """Time step per sample [s]."""
-        return self.duration() / self.n_steps
+        return self.duration() / self.steps()
+
+    def steps(self) -> np.ndarray:
+        """Time steps per sample."""
+        return np.broadcast_to(np.asarray(self.n_steps, dtype=int), (self.size,))
 
     def axle_positions(self, t: np.ndarray) -> np.ndarray:
         """Axle positions [m] at times ``t`` (shape (S, T)) → (S, T, A)."""
@@ -148,15 +157,16 @@ def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
     """
     p = passage
     S, N, A = p.size, p.modal.n_modes, len(p.axle_offsets)
-    omega = p.modal.omega
+    omega = np.broadcast_to(p.modal.omega, (S, N))
     zeta = np.asarray(p.damping, dtype=float)
     dt = p.time_step()
     a0, a1, a2, a3, a4, a5 = (np.broadcast_to(c, dt.shape)[:, None] for c in _newmark_constants(dt))  # (S, 1)
     c_b = 2 * zeta * omega
     k_hat_b = omega**2 + a0 + a1 * c_b  # (S, N)
 
-    phi_e = p.modal.shape(np.array(p.evaluation_x))  # (N,)
-    kappa_e = p.modal.curvature(np.array(p.evaluation_x))
+    x_e = np.full(S, float(p.evaluation_x))
+    phi_e = p.modal.shape(x_e)  # (S, N)
+    kappa_e = p.modal.curvature(x_e)
     loads = _batched(p.axle_loads, S, 1)  # (S, A)
     speed = p.speed[:, None]
 
@@ -185,31 +195,41 @@ def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
     max_acc = np.zeros(S)
     st_u = np.full(S, -np.inf)
     st_sag = np.full(S, -np.inf)
-    hist = {k: np.empty((S, p.n_steps + 1)) for k in ("u", "acc", "curvature", "u_static")} if keep_history else None
+    n_s = p.steps()
+    n_max, n_min = int(n_s.max()), int(n_s.min())
+    hist = None
     if keep_history:
-        hist["force"] = np.empty((S, p.n_steps + 1, A))
+        hist = {k: np.full((S, n_max + 1), np.nan) for k in ("u", "acc", "curvature", "u_static")}
+        hist["force"] = np.full((S, n_max + 1, A), np.nan)
 
-    steps = np.arange(p.n_steps + 1)
-    for c0 in range(0, p.n_steps + 1, _CHUNK):
+    steps = np.arange(n_max + 1)
+    for c0 in range(0, n_max + 1, _CHUNK):
         js = steps[c0 : c0 + _CHUNK]
         t = dt[:, None] * js  # (S, T)
+        live = js[None, :] <= n_s[:, None]  # (S, T): the sample's passage is still running
         x = p.axle_positions(t)  # (S, T, A)
         phi = p.modal.shape(x)  # (S, T, A, N)
         dphi = p.modal.slope(x)
-        q_static = np.einsum("stan,sa->stn", phi, loads) / omega**2
-        u_static = q_static @ phi_e
-        sag_static = -(q_static @ kappa_e)
-        np.maximum(st_u, u_static.max(axis=1), out=st_u)
-        np.maximum(st_sag, sag_static.max(axis=1), out=st_sag)
+        q_static = np.einsum("stan,sa->stn", phi, loads) / omega[:, None, :] ** 2
+        u_static = np.einsum("stn,sn->st", q_static, phi_e)
+        sag_static = -np.einsum("stn,sn->st", q_static, kappa_e)
+        np.maximum(st_u, np.where(live, u_static, -np.inf).max(axis=1), out=st_u)
+        np.maximum(st_sag, np.where(live, sag_static, -np.inf).max(axis=1), out=st_sag)
         if coupled and p.road is not None:
             r = p.road.elevation(x)
             rd = p.road.slope(x) * speed[..., None]
         for k, j in enumerate(js):
             ph, dph = phi[:, k], dphi[:, k]  # (S, A, N)
+            held = j > n_min  # some samples have finished: keep their state
+            if held:
+                on = live[:, k][:, None]
+                state = (q, qd, qdd, y, yd, ydd) if coupled else (q, qd, qdd)
             if coupled:
-                # ground under the tyres, estimated from the bridge state of the previous step
-                w = np.einsum("san,sn->sa", ph, q)
-                wd = np.einsum("san,sn->sa", ph, qd) + speed * np.einsum("san,sn->sa", dph, q)
+                # ground under the tyres, predicted from the bridge state of the previous step
+                q_pr = q + dt[:, None] * qd + 0.5 * dt[:, None] ** 2 * qdd
+                qd_pr = qd + dt[:, None] * qdd
+                w = np.einsum("san,sn->sa", ph, q_pr)
+                wd = np.einsum("san,sn->sa", ph, qd_pr) + speed * np.einsum("san,sn->sa", dph, q_pr)
                 if p.road is not None:
                     w = w + r[:, k]
                     wd = wd + rd[:, k]
@@ -242,18 +262,28 @@ def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
                 qdd_new = a0 * (q_new - q) - a2 * qd - a3 * qdd
                 qd = qd + dt[:, None] * ((1 - GAMMA) * qdd + GAMMA * qdd_new)
                 q, qdd = q_new, qdd_new
-            u = q @ phi_e
-            sag = -(q @ kappa_e)
-            acc = qdd @ phi_e
+            if held:
+                new = (q, qd, qdd, y, yd, ydd) if coupled else (q, qd, qdd)
+                kept = tuple(np.where(on, a, b) for a, b in zip(new, state, strict=True))
+                if coupled:
+                    q, qd, qdd, y, yd, ydd = kept
+                else:
+                    q, qd, qdd = kept
+            u = np.einsum("sn,sn->s", q, phi_e)
+            sag = -np.einsum("sn,sn->s", q, kappa_e)
+            acc = np.einsum("sn,sn->s", qdd, phi_e)
             np.maximum(max_u, u, out=max_u)
             np.maximum(max_sag, sag, out=max_sag)
             np.maximum(max_acc, np.abs(acc), out=max_acc)
+            if hist is not None and held:
+                u, acc, sag, force = (np.where(live[:, k].reshape(-1, *[1] * (a.ndim - 1)), a, np.nan)
+                                      for a in (u, acc, sag, force))
             if hist is not None:
                 hist["u"][:, j], hist["acc"][:, j], hist["curvature"][:, j] = u, acc, -sag
-                hist["u_static"][:, j] = u_static[:, k]
+                hist["u_static"][:, j] = np.where(live[:, k], u_static[:, k], np.nan)
                 hist["force"][:, j] = force
     if hist is not None:
-        hist["t"] = dt[:, None] * steps
+        hist["t"] = np.where(steps[None, :] <= n_s[:, None], dt[:, None] * steps, np.nan)
     return PassageResult(max_u, max_sag, max_acc, st_u, st_sag, hist)
 
 
@@ -266,6 +296,7 @@ def static_at_position(modal: ModalBasis, axle_offsets: np.ndarray, loads: np.nd
     """
     offsets = np.asarray(axle_offsets, dtype=float)
     x = evaluation_x + offsets[axle] - offsets  # front axle position so that `axle` sits at evaluation_x
-    q = modal.modal_static(np.broadcast_to(x, np.shape(loads)), loads)
-    xe = np.array(evaluation_x)
-    return q @ modal.shape(xe), -(q @ modal.curvature(xe))
+    loads = np.atleast_2d(loads)
+    q = modal.modal_static(np.broadcast_to(x, loads.shape), loads)  # (S, N)
+    xe = np.full(loads.shape[0], float(evaluation_x))
+    return np.einsum("sn,sn->s", q, modal.shape(xe)), -np.einsum("sn,sn->s", q, modal.curvature(xe))

@@ -1,8 +1,9 @@
 """Production solver (loosely coupled modal Newmark, batched) vs the independent coupled reference.
 
 The reference integrates bridge modes and vehicle DOFs together with exact
-same-instant coupling (solve_ivp, DOP853); the production scheme lags the
-ground under the tyres by one step, so it converges at first order in Δt.
+same-instant coupling (solve_ivp, DOP853); the production scheme predicts the
+ground under the tyres from the previous step (second-order Taylor), so the
+displacement and strain maxima converge at second order in Δt.
 """
 
 import dataclasses
@@ -64,11 +65,11 @@ def test_production_matches_reference_within_one_percent(case):
     np.testing.assert_allclose(result.static_max_u, ref.static_max_u, rtol=1e-5)
 
 
-def test_first_order_convergence_in_time_step(case):
+def test_second_order_convergence_in_time_step(case):
     p, ref = case
     errors = []
-    for n in (2000, 4000, 8000):
+    for n in (1000, 2000, 4000):
         err = relative_errors(simulate(dataclasses.replace(p, n_steps=n)), ref)
         errors.append(max(err["max_u"].max(), err["max_sagging"].max()))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    assert np.all((orders > 0.8) & (orders < 1.3)), (errors, orders)
+    assert np.all(orders > 1.5), (errors, orders)
