@@ -8,7 +8,10 @@ bound-checked, and partial models check one another (``check_components``).
 from __future__ import annotations
 
 import dataclasses
+import importlib.util
+import math
 import os
+import re
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -17,10 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from modelassess.errors import UserError, did_you_mean, unknown
+from modelassess.errors import Described, UserError, did_you_mean, render_value, unknown
 from modelassess.model import Output, ParameterSpec, PartialModel
 from modelassess.registry import Registry, load_registry
-from modelassess.schema import CatalogSchema, parse_schema
+from modelassess.schema import CatalogSchema, location_text, parse_schema
 
 
 @dataclass(frozen=True)
@@ -85,24 +88,28 @@ def load_catalog(path: str | os.PathLike[str], *, plugins: tuple[str, ...] = ())
     try:
         text = Path(path).read_text(encoding="utf-8")
     except OSError as exc:
-        raise UserError(f"cannot read catalog: {exc.strerror}", file=file) from None
+        raise UserError(f"cannot read catalog: {exc.strerror or exc}", file=file) from None
+    except UnicodeDecodeError as exc:
+        raise UserError("the catalog is not UTF-8 text", file=file, expected="a TOML file (UTF-8 text)",
+                        found=Described(f"byte {exc.object[exc.start]:#04x} at offset {exc.start}")) from None
     return parse_catalog(text, file=file, plugins=plugins)
 
 
 def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...] = ()) -> Catalog:
     """Validate and resolve catalog ``text`` (see :func:`load_catalog`)."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserError(f"invalid TOML: {exc}", file=file, hint="see https://toml.io for the syntax") from None
+    data = _parse_toml(text, file)
     schema = parse_schema(data, file)
-    registry = load_registry((*plugins, *schema.plugins))
+    registry = _registry(plugins, schema, file)
     resolver = _Resolver(schema, registry, file)
+    resolver.check_parameter_tables()
     models = tuple(resolver.global_model(i, entry) for i, entry in enumerate(schema.models))
     names = [m.name for m in models]
     for i, name in enumerate(names):
-        if names.index(name) != i:
-            raise UserError(f"model name {name!r} is used twice", file=file, location=f"models[{i}].name")
+        first = names.index(name)
+        if first != i:
+            raise UserError(f"model name {name!r} is used twice", file=file, location=f"models[{i}].name",
+                            expected="a name no other [[models]] table uses", found=name,
+                            hint=f"models[{first}] is also called {name!r}")
     sweeps = resolver.sweeps(models)
     outputs, responses = resolver.responses(models)
     for i, model in enumerate(models):
@@ -114,12 +121,80 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
     return Catalog(file, text, schema, registry, models, sweeps, responses, outputs)
 
 
+_TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
+
+
+def _parse_toml(text: str, file: str | None) -> dict[str, Any]:
+    """The parsed TOML, or a :class:`UserError` that shows the offending line."""
+    try:
+        return tomllib.loads(text)
+    except RecursionError:
+        raise UserError("invalid TOML: arrays or inline tables are nested too deeply", file=file,
+                        expected="at most a few hundred levels of nesting") from None
+    except ValueError as exc:  # TOMLDecodeError, or an integer with thousands of digits
+        position = _TOML_POSITION.search(str(exc))
+        found = None
+        if "at end of document" in str(exc):
+            found = Described(f"the end of the file (line {len(text.splitlines()) or 1}) reached inside an "
+                              "unclosed array, table or string")
+        elif position is not None:
+            line_no = int(position.group(1))
+            lines = text.splitlines()
+            line = lines[line_no - 1] if 0 < line_no <= len(lines) else ""
+            found = Described(f"line {line_no}: {render_value(line)[1:-1]}") if line.strip() else None
+        raise UserError(f"invalid TOML: {exc}", file=file, expected="valid TOML (see https://toml.io)",
+                        found=found) from None
+
+
+def _registry(plugins: tuple[str, ...], schema: CatalogSchema, file: str | None) -> Registry:
+    """The registry with the catalog's plugin modules; a missing module names its catalog key."""
+    for i, module in enumerate(schema.plugins):
+        try:
+            found = importlib.util.find_spec(module) is not None
+        except (ImportError, ValueError):  # a parent package that is missing or broken
+            found = False
+        if not found:
+            raise UserError(f"cannot find plugin module {module!r}", file=file, location=f"plugins[{i}]",
+                            expected="the name of an installed, importable module", found=module,
+                            hint="install the plugin (pip install ...) or fix the module name")
+    try:
+        return load_registry((*plugins, *schema.plugins))
+    except UserError as exc:
+        raise exc.at(file) if file is not None else exc from None
+
+
 def _with_sweeps(model: GlobalModel, sweeps: tuple[SweepAxis, ...]) -> dict[str, PartialModel]:
     components = dict(model.components)
     for axis in sweeps:
         pm = components[axis.model_class]
         components[axis.model_class] = dataclasses.replace(pm, **{axis.parameter: axis.values})  # type: ignore[type-var]
     return components
+
+
+_NOUNS = {"float": "a number", "int": "an integer", "floats": "a list of numbers", "str": "a string",
+          "bool": "true or false"}
+
+
+def expected_value(spec: ParameterSpec, *, finite: bool = False) -> str:
+    """What a catalog value of ``spec`` must be, in words, with its unit."""
+    if spec.choices is not None:
+        text = "one of " + ", ".join(render_value(c) for c in spec.choices)
+    else:
+        limits = ((">", spec.gt), (">=", spec.ge), ("<", spec.lt), ("<=", spec.le))
+        bounds = " and ".join(f"{op} {value:g}" for op, value in limits if value is not None)
+        noun = "a finite number" if finite and spec.kind in ("float", "int") else _NOUNS.get(spec.kind, spec.kind)
+        if spec.kind == "floats":
+            text = "a non-empty list of numbers" + (f", each {bounds}" if bounds else "")
+        else:
+            text = noun + (f" {bounds}" if bounds else "")
+    return f"{text} [{spec.unit}]" if spec.unit not in ("", "1") else text
+
+
+def _top_level_hint(key: str) -> str | None:
+    if key in CatalogSchema.model_fields:
+        return (f"{key!r} is a top-level key: every key below a [table] header belongs to that table, "
+                f"so write {key!r} above the first header")
+    return None
 
 
 class _Resolver:
@@ -131,120 +206,216 @@ class _Resolver:
     def error(self, message: str, location: str, **kw: Any) -> UserError:
         return UserError(message, file=self.file, location=location, **kw)
 
+    # -- partial models ----------------------------------------------------------
+
+    def partial_model(self, model_class: str, name: str, location: str) -> type[PartialModel]:
+        """The registered class; ``location`` is the table or key that names it."""
+        if model_class not in self.registry.model_classes:
+            err = unknown("model class", model_class, self.registry.model_classes, file=self.file, location=location)
+            err.hint = err.hint or _top_level_hint(model_class)
+            raise err
+        return self.registry.partial_model(model_class, name, file=self.file, location=location)
+
+    def check_parameter_tables(self) -> None:
+        """Check every ``[parameters.<class>.<partial model>]`` table, used by a model or not."""
+        self._check_tables(self.schema.parameters, "parameters")
+        for i, entry in enumerate(self.schema.models):
+            self._check_tables(entry.parameters, f"models[{i}].parameters")
+
+    def _check_tables(self, tables: Mapping[str, Any], loc: str) -> None:
+        for model_class, by_name in tables.items():
+            class_loc = f"{loc}.{location_text((model_class,))}"
+            if model_class not in self.registry.model_classes:
+                self.partial_model(model_class, "", class_loc)
+            for name, table in by_name.items():
+                cls = self.partial_model(model_class, name, f"{class_loc}.{location_text((name,))}")
+                self._values(cls, table, f"{class_loc}.{location_text((name,))}")
+
+    def _values(self, cls: type[PartialModel], table: Mapping[str, Any], loc: str) -> dict[str, Any]:
+        """The parameter values of one table, type- and bound-checked (preset first)."""
+        specs = {s.name: s for s in cls.parameter_specs()}
+        values: dict[str, Any] = {}
+        if "preset" in table:
+            values.update(self._preset(cls, table["preset"], f"{loc}.preset"))
+        for key, raw in table.items():
+            if key == "preset":
+                continue
+            if key not in specs:
+                err = unknown(f"parameter of {cls.key()!r}", key, specs, file=self.file,
+                              location=f"{loc}.{location_text((key,))}")
+                err.hint = err.hint or _top_level_hint(key)
+                raise err
+            values[key] = self.coerce(specs[key], raw, f"{loc}.{key}")
+        return values
+
     def global_model(self, index: int, entry: Any) -> GlobalModel:
         where = f"models[{index}]"
         chosen: dict[str, type[PartialModel]] = {}
+        if not entry.choices():
+            raise self.error(f"model {entry.name!r} chooses no partial model", where,
+                             expected="one key per model class, e.g. loading = \"...\" (see `modelassess plugins`)",
+                             found=Described("only the keys " + ", ".join(entry.model_fields_set)))
         for model_class, name in entry.choices().items():
+            loc = f"{where}.{location_text((model_class,))}"
             if not isinstance(name, str):
-                raise self.error("a partial model name must be a string", f"{where}.{model_class}",
-                                 expected="a string such as 'bvi_smooth'", found=name)
-            loc = f"{where}.{model_class}"
-            chosen[model_class] = self.registry.partial_model(model_class, name, file=self.file, location=loc)
-        required = {c for cls in chosen.values() for c in cls.requires}
+                if model_class not in self.registry.model_classes:
+                    self.partial_model(model_class, "", loc)
+                options = [pm.name for pm in self.registry.of_class(model_class)]
+                raise self.error("a partial model is chosen by its name", loc,
+                                 expected="a string, one of " + ", ".join(repr(o) for o in options), found=name)
+            chosen[model_class] = self.partial_model(model_class, name, loc)
+        self._check_requirements(where, chosen)
+        root = self._root(where, chosen)
+        for model_class, by_name in entry.parameters.items():
+            for name in by_name:
+                if model_class not in chosen or chosen[model_class].name != name:
+                    uses = ", ".join(f"{c}.{cls.name}" for c, cls in chosen.items())
+                    raise self.error(f"model {entry.name!r} does not use {model_class}/{name}",
+                                     f"{where}.parameters.{model_class}.{name}",
+                                     expected=f"overrides of the partial models it uses: {uses}",
+                                     found=Described(f"{model_class}.{name}"))
+        components = {c: self.instance(cls, entry.parameters, where, entry.name) for c, cls in chosen.items()}
+        return GlobalModel(entry.name, components, root)
+
+    def _check_requirements(self, where: str, chosen: Mapping[str, type[PartialModel]]) -> None:
         for cls in chosen.values():
             for need in cls.requires:
                 if need not in chosen:
                     options = [pm.name for pm in self.registry.of_class(need)]
                     raise self.error(f"partial model {cls.key()!r} requires a partial model of class {need!r}",
-                                     where, expected=f"a key {need} = one of {', '.join(options)}")
-        roots = [c for c in chosen if c not in required]
-        if len(roots) != 1:
-            raise self.error(f"the chosen partial models must form one tree, but {sorted(roots)} consume nothing "
-                             "and are consumed by nothing", where,
-                             hint="remove the classes the response-producing model does not use")
-        root = roots[0]
-        if not chosen[root].outputs:
-            raise self.error(f"partial model {chosen[root].key()!r} produces no responses", where)
-        components = {c: self.instance(cls, entry.parameters, where) for c, cls in chosen.items()}
-        return GlobalModel(entry.name, components, root)
+                                     where, expected=f"a key {need} = one of {', '.join(map(repr, options))}",
+                                     found=Described("model classes " + ", ".join(chosen)))
 
-    def instance(self, cls: type[PartialModel], overrides: Mapping[str, Any], where: str) -> PartialModel:
+    def _root(self, where: str, chosen: Mapping[str, type[PartialModel]]) -> str:
+        """The one chosen class no other chosen partial model consumes (it produces the responses)."""
+        required = {c for cls in chosen.values() for c in cls.requires}
+        roots = [c for c in chosen if c not in required]
+        producers = [c for c in roots if chosen[c].outputs]
+        if len(roots) == 1 and producers:
+            return roots[0]
+        if not roots:
+            raise self.error("the chosen partial models require one another in a cycle", where,
+                             found=Described(", ".join(f"{c} = {cls.name!r}" for c, cls in chosen.items())))
+        if not producers:
+            options = sorted(cls.key() for cls in self.registry.partial_models.values() if cls.outputs)
+            raise self.error("no chosen partial model produces responses", where,
+                             expected="a partial model with responses: " + ", ".join(options),
+                             found=Described(", ".join(f"{c} = {chosen[c].name!r}" for c in roots)))
+        main = producers[0]
+        unused = next(c for c in roots if c != main)
+        users = sorted(cls.key() for cls in self.registry.partial_models.values() if unused in cls.requires)
+        raise self.error(f"the partial model of class {unused!r} is not used by the others", f"{where}.{unused}",
+                         expected=f"only the classes {chosen[main].key()!r} uses: " + ", ".join(sorted(required)),
+                         found=chosen[unused].name,
+                         hint=f"remove the key {unused!r}" + (", or choose a partial model that uses it ("
+                                                              + ", ".join(users) + ")" if users else ""))
+
+    def instance(self, cls: type[PartialModel], overrides: Mapping[str, Any], where: str,
+                 model_name: str = "") -> PartialModel:
         values: dict[str, Any] = {}
-        specs = {s.name: s for s in cls.parameter_specs()}
         for tables, loc in ((self.schema.parameters, "parameters"), (overrides, f"{where}.parameters")):
-            self._check_tables(tables, loc)
             table = tables.get(cls.model_class, {}).get(cls.name, {})
-            loc = f"{loc}.{cls.model_class}.{cls.name}"
-            if "preset" in table:
-                values.update(self._preset(cls, table["preset"], f"{loc}.preset"))
-            for key, raw in table.items():
-                if key == "preset":
-                    continue
-                if key not in specs:
-                    raise unknown(f"parameter of {cls.key()!r}", key, specs, file=self.file, location=loc)
-                values[key] = self.coerce(specs[key], raw, f"{loc}.{key}")
+            values.update(self._values(cls, table, f"{loc}.{cls.model_class}.{cls.name}"))
         pm = cls(**values)
         try:
             pm.check()
         except ValueError as exc:
-            raise self.error(str(exc), where) from None
+            raise self.error(str(exc), f"{where} ({model_name})" if model_name else where) from None
         return pm
 
-    def _check_tables(self, tables: Mapping[str, Any], loc: str) -> None:
-        for model_class, by_name in tables.items():
-            for name in by_name:
-                self.registry.partial_model(model_class, name, file=self.file, location=f"{loc}.{model_class}")
-
     def _preset(self, cls: type[PartialModel], name: Any, loc: str) -> Mapping[str, Any]:
+        if not isinstance(name, str):
+            raise self.error("a preset is chosen by its name", loc,
+                             expected="a string, one of " + ", ".join(map(repr, sorted(cls.presets))), found=name)
         if name not in cls.presets:
-            raise unknown(f"preset of {cls.key()!r}", str(name), cls.presets, file=self.file, location=loc)
+            raise unknown(f"preset of {cls.key()!r}", name, cls.presets, file=self.file, location=loc)
         return cls.presets[name]
 
+    # -- values ------------------------------------------------------------------
+
     def coerce(self, spec: ParameterSpec, raw: Any, loc: str) -> Any:
-        expected = f"{spec.bounds_text()} [{spec.unit}]" if spec.unit not in ("", "1") else spec.bounds_text()
         if isinstance(raw, dict):
-            raise self.error("uncertain parameters (distributions) are not supported yet", loc,
-                             expected=f"a fixed value: {expected}", found=raw)
+            raise self.error(f"parameter {spec.name!r} must be a fixed value: uncertain parameters (distributions) "
+                             "come in a later version", loc, expected=expected_value(spec), found=raw)
         value: Any
-        if spec.kind == "float" and isinstance(raw, int | float) and not isinstance(raw, bool):
-            value = float(raw)
+        if spec.kind == "float" and _is_number(raw):
+            value = _to_float(raw)
         elif spec.kind == "int" and isinstance(raw, int) and not isinstance(raw, bool):
             value = raw
-        elif spec.kind == "floats" and isinstance(raw, list) and all(
-            isinstance(v, int | float) and not isinstance(v, bool) for v in raw
-        ):
-            value = tuple(float(v) for v in raw)
+        elif spec.kind == "floats" and isinstance(raw, list) and all(_is_number(v) for v in raw):
+            value = tuple(_to_float(v) for v in raw)
         elif spec.kind == "str" and isinstance(raw, str):
             value = raw
         elif spec.kind == "bool" and isinstance(raw, bool):
             value = raw
         else:
-            raise self.error(f"wrong type for parameter {spec.name!r}", loc, expected=expected, found=raw)
-        why = spec.violation(value)
+            raise self.error(f"wrong type for parameter {spec.name!r} ({spec.doc})", loc,
+                             expected=expected_value(spec), found=raw, hint=_type_hint(spec, raw))
+        try:
+            why = spec.violation(value)
+        except OverflowError:  # an integer beyond the float range
+            why = "finite"
         if why is not None:
-            hint = did_you_mean(value, spec.choices) if spec.choices and isinstance(value, str) else None
-            raise self.error(f"inadmissible value of {spec.name!r} ({spec.doc})", loc,
-                             expected=f"{why} [{spec.unit}]" if spec.unit not in ("", "1") else why,
-                             found=raw, hint=hint)
+            hint = did_you_mean(value, map(str, spec.choices)) if spec.choices and isinstance(value, str) else None
+            finite = "finite" in why
+            raise self.error(f"inadmissible value for parameter {spec.name!r} ({spec.doc})", loc,
+                             expected=expected_value(spec, finite=finite), found=raw, hint=hint)
         return value
+
+    # -- sweeps and responses ----------------------------------------------------
 
     def sweeps(self, models: tuple[GlobalModel, ...]) -> tuple[SweepAxis, ...]:
         axes = []
         for key, values in self.schema.sweep.items():
-            loc = f"sweep.{key}"
+            loc = f"sweep.{location_text((key,))}"
             model_class, _, name = key.partition(".")
-            if not name:
+            if not name or not model_class:
                 raise self.error("a sweep key names 'model_class.parameter'", loc,
-                                 expected="for example 'loading.speed'", found=key)
-            for model in models:
-                pm = model.components.get(model_class)
-                if pm is None:
-                    raise self.error(f"model {model.name!r} has no partial model of class {model_class!r}", loc)
-                specs = {s.name: s for s in pm.parameter_specs()}
-                if name not in specs:
-                    raise unknown(f"parameter of {pm.key()!r}", name, specs, file=self.file, location=loc)
-                spec = specs[name]
-                if not spec.batchable:
-                    raise self.error(f"parameter {name!r} cannot be swept", loc, expected="a numeric scalar parameter")
+                                 expected="a quoted key such as \"loading.speed\"", found=key)
+            if model_class not in self.registry.model_classes:
+                raise unknown("model class", model_class, self.registry.model_classes, file=self.file, location=loc)
             if not values:
-                raise self.error("a sweep needs at least one value", loc, found=values)
-            for i, v in enumerate(values):
-                self.coerce(spec, v, f"{loc}[{i}]")
-            axes.append(SweepAxis(model_class, name, np.asarray(values, dtype=float), spec))
+                raise self.error("a sweep needs at least one value", loc, expected="a non-empty list of numbers",
+                                 found=values)
+            spec = None
+            for model in models:
+                spec = self._sweep_spec(models, model, model_class, name, loc)
+                coerced = [self.coerce(spec, _integral(v) if spec.kind == "int" else v, f"{loc}[{i}]")
+                           for i, v in enumerate(values)]
+            assert spec is not None
+            if spec.kind == "int":
+                for i, v in enumerate(coerced):
+                    if not -(2**63) <= v < 2**63:
+                        raise self.error(f"inadmissible value for parameter {spec.name!r} ({spec.doc})",
+                                         f"{loc}[{i}]", expected=f"{expected_value(spec)} and < 2**63", found=v)
+            array = np.asarray(coerced, dtype=np.int64 if spec.kind == "int" else float)
+            axes.append(SweepAxis(model_class, name, array, spec))
         dims = [a.dim for a in axes]
-        if len(set(dims)) != len(dims):
-            raise self.error("two sweeps would give the same dimension name", "sweep", found=dims)
+        for i, dim in enumerate(dims):
+            if dims.index(dim) != i:
+                raise self.error(f"two sweeps would give the same dimension name {dim!r}", "sweep",
+                                 expected="parameters with different names", found=list(self.schema.sweep))
         return tuple(axes)
+
+    def _sweep_spec(self, models: tuple[GlobalModel, ...], model: GlobalModel, model_class: str, name: str,
+                    loc: str) -> ParameterSpec:
+        pm = model.components.get(model_class)
+        if pm is None:
+            common = sorted(set.intersection(*(set(m.components) for m in models)))
+            raise self.error(f"model {model.name!r} has no partial model of class {model_class!r}", loc,
+                             expected="a class of every model: " + ", ".join(common),
+                             found=model_class, hint="sweep only what every [[models]] table has")
+        specs = {s.name: s for s in pm.parameter_specs()}
+        if name not in specs:
+            raise unknown(f"parameter of {pm.key()!r}", name, specs, file=self.file, location=loc)
+        spec = specs[name]
+        if not spec.batchable:
+            raise self.error(f"parameter {name!r} of {pm.key()!r} cannot be swept", loc,
+                             expected="a numeric scalar parameter (a number or an integer)",
+                             found=Described(f"{name!r} takes {expected_value(spec)}"),
+                             hint=f"set it in [parameters.{model_class}.{pm.name}], or write one [[models]] "
+                                  "table per value")
+        return spec
 
     def responses(self, models: tuple[GlobalModel, ...]) -> tuple[dict[str, Output], tuple[str, ...]]:
         common: dict[str, Output] | None = None
@@ -258,4 +429,33 @@ class _Resolver:
         for i, name in enumerate(wanted):
             if name not in common:
                 raise unknown("response", name, common, file=self.file, location=f"responses[{i}]")
+            if wanted.index(name) != i:
+                raise self.error(f"response {name!r} is listed twice", f"responses[{i}]",
+                                 expected="each response once", found=name)
         return common, tuple(wanted)
+
+
+def _is_number(raw: Any) -> bool:
+    return isinstance(raw, int | float) and not isinstance(raw, bool)
+
+
+def _to_float(raw: int | float) -> float:
+    try:
+        return float(raw)
+    except OverflowError:  # an integer beyond the float range: the bound check rejects it
+        return math.inf if raw > 0 else -math.inf
+
+
+def _integral(value: Any) -> Any:
+    """A sweep value of an integer parameter: the schema reads sweep values as floats."""
+    return int(value) if isinstance(value, float) and value.is_integer() else value
+
+
+def _type_hint(spec: ParameterSpec, raw: Any) -> str | None:
+    if spec.kind == "int" and isinstance(raw, float) and raw.is_integer():
+        return f"write {int(raw)} without a decimal point"
+    if spec.kind in ("float", "int") and isinstance(raw, str):
+        return "write the number without quotes"
+    if spec.kind == "floats" and _is_number(raw):
+        return f"write a list: [{raw}]"
+    return None

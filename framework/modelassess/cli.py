@@ -10,8 +10,9 @@ import argparse
 import sys
 import traceback
 from collections.abc import Sequence
+from pathlib import Path
 
-from modelassess.errors import UserError
+from modelassess.errors import Described, UserError
 
 EPILOG = """examples:
   modelassess plugins
@@ -53,14 +54,35 @@ def _cmd_run(args: argparse.Namespace) -> int:
     catalog = load_catalog(args.catalog, plugins=tuple(args.plugins))
     output = args.output or catalog.schema.output
     if output is None:
-        raise UserError("no output file given", file=args.catalog, hint="pass -o OUT.nc or set output = '...'")
-    check_writable(output)
+        raise UserError("no output file given", file=args.catalog, expected="an output file name",
+                        hint='pass -o OUT.nc or set output = "results/OUT.nc" at the top of the catalog')
+    source = "option -o/--output" if args.output else f"key 'output' of {args.catalog}"
+    try:
+        _check_output(Path(output))
+        check_writable(output)
+    except UserError as exc:
+        exc.hint = exc.hint or f"the output path comes from the {source}"
+        raise
     ds = run_catalog(catalog)
     path = write_netcdf(ds, output)
     print(f"wrote {path}")
     if not args.quiet:
         print(summary_table(ds))
     return 0
+
+
+def _check_output(target: Path) -> None:
+    """Refuse an output path that is a directory or lies below a file, before any computation."""
+    if target.is_dir():
+        raise UserError("the output path is a directory", file=str(target), expected="a file name ending in .nc",
+                        found=Described("an existing directory"))
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise UserError(f"cannot create the output file: {str(parent)!r} is a file, not a directory",
+                                file=str(target), expected="a path below a directory (or one that can be created)",
+                                found=Described(f"{parent} is an existing file"))
+            return
 
 
 def summary_table(ds) -> str:

@@ -2,8 +2,20 @@
 
 from __future__ import annotations
 
+import datetime
 import difflib
-from collections.abc import Iterable
+import math
+from collections.abc import Iterable, Mapping
+
+_MAX_FOUND = 200
+"""Longest rendering of a found value, in characters."""
+
+
+class Described(str):
+    """A ``found`` text printed as it is, not rendered as a TOML value.
+
+    For example ``found=Described("a [[models]] table without 'name'")``.
+    """
 
 
 class UserError(Exception):
@@ -18,7 +30,9 @@ class UserError(Exception):
     location
         Dotted table/key path inside the file (``"models[0].loading"``).
     expected, found
-        What was expected and what was found.
+        What was expected and what was found.  ``found`` is a value and is
+        shown as TOML (what the user wrote: ``"text"``, ``true``, ``[1.0, 2.0]``),
+        unless it is a :class:`Described` text.
     hint
         A suggestion (for instance a close match of a misspelt name).
     """
@@ -50,7 +64,7 @@ class UserError(Exception):
         if self.expected is not None:
             text += f"\n  expected: {self.expected}"
         if self.found is not None:
-            text += f"\n  found:    {self.found!r}"
+            text += f"\n  found:    {render_value(self.found)}"
         if self.hint:
             text += f"\n  hint:     {self.hint}"
         return text
@@ -63,6 +77,49 @@ class UserError(Exception):
         return self
 
 
+def render_value(value: object) -> str:
+    """``value`` as it would be written in TOML, shortened to a readable length."""
+    if isinstance(value, Described):
+        return str(value)
+    text = _toml(value, depth=0)
+    return text if len(text) <= _MAX_FOUND else text[: _MAX_FOUND - 4] + " ..."
+
+
+def _toml(value: object, depth: int) -> str:
+    if depth > 4:
+        return "..."
+    if hasattr(value, "tolist") and not isinstance(value, str):  # numpy scalars and arrays
+        value = value.tolist()
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value) if abs(value) < 10**30 else f"an integer of about {int(value.bit_length() * 0.30103)} digits"
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        return ("inf" if value > 0 else "-inf") if math.isinf(value) else repr(value)
+    if isinstance(value, str):
+        short = value if len(value) <= _MAX_FOUND else value[:_MAX_FOUND] + "..."
+        return '"' + "".join(_ESCAPES.get(c, c if c.isprintable() else f"\\u{ord(c):04x}") for c in short) + '"'
+    if isinstance(value, datetime.date | datetime.time):
+        return value.isoformat()
+    if isinstance(value, Mapping):
+        items = [f"{_key(k)} = {_toml(v, depth + 1)}" for k, v in list(value.items())[:20]]
+        return "{" + ", ".join(items) + (", ..." if len(value) > 20 else "") + "}"
+    if isinstance(value, list | tuple):
+        items = [_toml(v, depth + 1) for v in value[:20]]
+        return "[" + ", ".join(items) + (", ..." if len(value) > 20 else "") + "]"
+    return repr(value)
+
+
+_ESCAPES = {"\\": "\\\\", '"': '\\"', "\n": "\\n", "\t": "\\t", "\r": "\\r"}
+
+
+def _key(key: object) -> str:
+    text = str(key)
+    return text if text and all(c.isascii() and (c.isalnum() or c in "_-") for c in text) else _toml(text, 0)
+
+
 def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     """A 'did you mean' hint for a misspelt ``name``, or None."""
     matches = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
@@ -72,8 +129,9 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
 def unknown(kind: str, name: str, candidates: Iterable[str], **where: str) -> UserError:
     """A :class:`UserError` for an unknown ``kind`` called ``name``."""
     candidates = sorted(candidates)
+    noun, of, owner = kind.partition(" of ")  # "parameter of 'bridge/beam'" -> "parameter 'x' of 'bridge/beam'"
     return UserError(
-        f"unknown {kind} {name!r}",
+        f"unknown {noun} {name!r}{' of ' + owner if of else ''}",
         expected="one of " + ", ".join(candidates) if candidates else f"a registered {kind}",
         found=name,
         hint=did_you_mean(name, candidates),

@@ -72,17 +72,17 @@ def provenance(catalog: Catalog) -> dict[str, str | int]:
 
 
 def check_writable(path: str | os.PathLike[str]) -> Path:
-    """Raise :class:`UserError` unless a file can be created at ``path``."""
+    """Raise :class:`UserError` unless a file can be created at ``path`` (nothing is created)."""
     target = Path(path)
     if target.is_dir():
         raise UserError("the output path is a directory", file=str(target), expected="a file name ending in .nc")
-    parent = target.parent if str(target.parent) else Path(".")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UserError(f"cannot create the output directory: {exc.strerror}", file=str(parent)) from None
-    if not os.access(parent, os.W_OK):
-        raise UserError("the output directory is not writable", file=str(parent))
+    ancestor = target.absolute().parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise UserError("the output path lies below a file", file=str(target), found=str(ancestor))
+    if not os.access(ancestor, os.W_OK):
+        raise UserError("the output directory is not writable", file=str(ancestor))
     return target
 
 
@@ -92,10 +92,17 @@ def write_netcdf(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     Nothing appears at ``path`` unless the whole file was written.
     """
     target = check_writable(path)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create the output directory: {exc.strerror}", file=str(target.parent)) from None
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine="netcdf4")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; a result file is an ordinary file
         os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -7,11 +7,14 @@ in :mod:`modelassess.catalog`.  See ``docs/catalogs.md`` for the reference.
 
 from __future__ import annotations
 
+import difflib
+import math
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic_core import PydanticCustomError
 
-from modelassess.errors import UserError
+from modelassess.errors import Described, UserError, did_you_mean
 
 ParameterTables = dict[str, dict[str, dict[str, Any]]]
 """``{model_class: {partial_model: {parameter: value}}}``."""
@@ -46,10 +49,10 @@ class CatalogSchema(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
 
     title: str = ""
-    seed: int = Field(0, ge=0, description="seed of every random stream of the run")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="seed of every random stream of the run")
     output: str | None = Field(None, description="netCDF file written by `modelassess run`")
-    plugins: list[str] = Field(default_factory=list, description="extra plugin modules to import")
-    responses: list[str] | None = Field(None, description="responses to keep (default: all)")
+    plugins: list[str] = Field(default_factory=list, description="extra plugin modules to import (module names)")
+    responses: list[str] | None = Field(None, min_length=1, description="responses to keep (default: all)")
     sweep: dict[str, list[float]] = Field(default_factory=dict, description="'class.parameter' -> values")
     sampling: Sampling = Field(default_factory=Sampling)
     parameters: ParameterTables = Field(default_factory=dict)
@@ -60,28 +63,59 @@ class CatalogSchema(BaseModel):
     def _floats(cls, value: Any) -> Any:
         # strict mode refuses ints for floats; a speed written as 10 is fine
         if isinstance(value, dict):
-            return {k: [float(v) if isinstance(v, int) and not isinstance(v, bool) else v for v in vals]
-                    if isinstance(vals, list) else vals for k, vals in value.items()}
+            return {k: [_as_float(v) for v in vals] if isinstance(vals, list) else vals for k, vals in value.items()}
+        return value
+
+    @field_validator("plugins")
+    @classmethod
+    def _module_names(cls, value: list[str]) -> list[str]:
+        # a catalog names installed modules; it cannot point at files or contain code
+        for name in value:
+            if not all(part.isidentifier() for part in name.split(".")):
+                raise PydanticCustomError("module_name", "not a Python module name: {name!r}", {"name": name})
         return value
 
 
-def _location(loc: tuple[Any, ...]) -> str:
+def _as_float(value: Any) -> Any:
+    if isinstance(value, int) and not isinstance(value, bool):
+        try:
+            return float(value)
+        except OverflowError:  # an integer beyond the float range: let the bound checks reject it
+            return math.inf if value > 0 else -math.inf
+    return value
+
+
+def _bare(key: str) -> bool:
+    return bool(key) and all(c.isascii() and (c.isalnum() or c in "_-") for c in key)
+
+
+def location_text(loc: tuple[Any, ...]) -> str:
+    """A pydantic/TOML key path as written in docs: ``models[0].name``, ``sweep."loading.speed"[1]``."""
     out = ""
     for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            key = str(part) if _bare(str(part)) else '"' + str(part).replace('"', '\\"') + '"'
+            out += f".{key}" if out else key
     return out
 
 
-_EXPECTED = {
-    "missing": "this key (it is required)",
-    "extra_forbidden": "no such key here",
+_KINDS = {
     "int_type": "an integer",
     "float_type": "a number",
     "string_type": "a string",
+    "bool_type": "true or false",
     "list_type": "a list",
     "dict_type": "a table",
     "model_type": "a table",
-    "too_short": "at least one entry",
+    "model_attributes_type": "a table",
+}
+
+_BOUNDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<", "less_than_equal": "<="}
+
+_TOP_LEVEL_EXPECTED = {
+    "models": "one or more [[models]] tables, each with a name and one partial model per model class",
 }
 
 
@@ -91,33 +125,110 @@ def parse_schema(data: dict[str, Any], file: str | None) -> CatalogSchema:
     Raises
     ------
     UserError
-        For the first problem found, naming the table and key.
+        For the first problem found, naming the table and key, what was
+        expected and what was found.
     """
     try:
         return CatalogSchema.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = _location(err["loc"])
-        kind = err["type"]
-        if kind == "missing":
-            parent = loc.rsplit(".", 1)[0] if "." in loc else None
-            raise UserError(f"missing required key {loc!r}", file=file, location=parent) from None
-        found = None if kind == "missing" else err.get("input")
-        hint = None
-        if kind == "extra_forbidden":
-            from modelassess.errors import did_you_mean
+        errors = exc.errors()
+    # an unknown key is usually the misspelling of a missing one: report it first
+    err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    raise _user_error(err, file) from None
 
-            known = _known_keys(err["loc"])
-            hint = did_you_mean(str(err["loc"][-1]), known) or ("allowed keys: " + ", ".join(known))
-            raise UserError(f"unknown key {str(err['loc'][-1])!r}", file=file, location=loc, hint=hint) from None
-        raise UserError(err["msg"], file=file, location=loc, expected=_EXPECTED.get(kind), found=found) from None
+
+def _user_error(err: Any, file: str | None) -> UserError:
+    loc: tuple[Any, ...] = tuple(err["loc"])
+    kind = err["type"]
+    where = location_text(loc)
+    key = next((str(p) for p in reversed(loc) if not isinstance(p, int)), "")
+    subject = f"an entry of {key!r}" if loc and isinstance(loc[-1], int) else repr(key)
+    if kind == "missing":
+        return _missing(loc, err.get("input"), file)
+    if kind == "extra_forbidden":
+        known = _known_keys(loc)
+        hint = did_you_mean(str(loc[-1]), known) or _misplaced(loc) or "allowed keys here: " + ", ".join(known)
+        table = f"in the table {location_text(loc[:-1])}" if len(loc) > 1 else "at the top level"
+        return UserError(f"unknown key {str(loc[-1])!r}", file=file, location=where,
+                         expected="one of " + ", ".join(known) + f" ({table})", found=Described(str(loc[-1])),
+                         hint=hint)
+    found = err.get("input")
+    if kind in _KINDS:
+        return UserError(f"wrong type for {subject}", file=file, location=where, expected=_KINDS[kind], found=found,
+                         hint=_misplaced(loc))
+    ctx = err.get("ctx") or {}
+    if kind in _BOUNDS:
+        bound = next(iter(ctx.values()), "?")
+        noun = "an integer" if isinstance(found, int) else "a number"
+        return UserError(f"inadmissible value for {subject}", file=file, location=where,
+                         expected=f"{noun} {_BOUNDS[kind]} {bound}", found=found)
+    if kind == "too_short":
+        expected = _TOP_LEVEL_EXPECTED.get(key, f"at least {ctx.get('min_length', 1)} entry")
+        return UserError(f"{key!r} is empty", file=file, location=where, expected=expected, found=found)
+    if kind == "module_name":
+        name = ctx.get("name")
+        index = found.index(name) if isinstance(found, list) and name in found else None
+        return UserError("a plugin must be named by its module name", file=file,
+                         location=where + (f"[{index}]" if index is not None else ""),
+                         expected="an installed module, written as Python imports it (for example 'my_plugin.hooks')",
+                         found=name, hint="a catalog cannot load files or run code: install the plugin package")
+    if kind == "string_too_short":
+        return UserError(f"{key!r} is empty", file=file, location=where, expected="a non-empty string", found=found)
+    return UserError(str(err["msg"]), file=file, location=where, found=found)
+
+
+def _missing(loc: tuple[Any, ...], table: Any, file: str | None) -> UserError:
+    key = str(loc[-1])
+    parent = location_text(loc[:-1])
+    description = _description(loc)
+    expected = _TOP_LEVEL_EXPECTED.get(key) if not parent else None
+    expected = expected or f"a key {key!r}" + (f": {description}" if description else "")
+    present = sorted(str(k) for k in table) if isinstance(table, dict) else []
+    place = "the table" if parent else "the catalog"
+    found = Described(f"{place} has the keys " + ", ".join(present) if present else f"{place} is empty")
+    close = difflib.get_close_matches(key, present, n=1, cutoff=0.6)
+    hint = f"is {close[0]!r} a misspelling of {key!r}?" if close else None
+    message = f"missing required key {key!r}" + ("" if parent else " at the top level of the catalog")
+    return UserError(message, file=file, location=parent or None, expected=expected, found=found, hint=hint)
+
+
+def _misplaced(loc: tuple[Any, ...]) -> str | None:
+    """A hint for the TOML pitfall of a key written below the wrong [table] header."""
+    key = loc[-1] if loc else None
+    if len(loc) > 1 and isinstance(key, str) and key in CatalogSchema.model_fields:
+        return (f"{key!r} is a top-level key: every key below a [table] header belongs to that table, "
+                f"so write {key!r} above the first header")
+    if "parameters" in loc[:-1] and len(loc) >= 3:
+        return ("every key below a [table] header belongs to that table: "
+                f"if {key!r} belongs elsewhere, move it above the header [{_header(loc[:-1])}]")
+    return None
+
+
+def _header(loc: tuple[Any, ...]) -> str:
+    """The TOML table header of a key path (array indices dropped: ``[models.parameters.bridge]``)."""
+    return location_text(tuple(p for p in loc if not isinstance(p, int)))
+
+
+def _description(loc: tuple[Any, ...]) -> str | None:
+    model = _model_at(loc)
+    field = model.model_fields.get(str(loc[-1]))
+    return field.description if field is not None else None
+
+
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel]:
+    model: type[BaseModel] = CatalogSchema
+    for part in loc[:-1]:
+        if isinstance(part, int):
+            continue
+        field = model.model_fields.get(str(part))
+        annotation = getattr(field, "annotation", None)
+        inner = getattr(annotation, "__args__", (annotation,))
+        nested = [a for a in inner if isinstance(a, type) and issubclass(a, BaseModel)]
+        if not nested:
+            break
+        model = nested[0]
+    return model
 
 
 def _known_keys(loc: tuple[Any, ...]) -> list[str]:
-    model: type[BaseModel] = CatalogSchema
-    for part in loc[:-1]:
-        field = model.model_fields.get(str(part))
-        annotation = getattr(field, "annotation", None)
-        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-            model = annotation
-    return sorted(model.model_fields)
+    return sorted(_model_at(loc).model_fields)

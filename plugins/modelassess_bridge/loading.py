@@ -21,11 +21,11 @@ from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
+
 from modelassess import Output, PartialModel, parameter
 from modelassess.batch import Batch
 from modelassess.model import batch_size_of, row
 from modelassess_bridge.beam import ModalBasis
-
 from modelassess_bridge.bridges import Bearing, EulerBernoulliBeam
 from modelassess_bridge.peaks import crossing_peaks
 from modelassess_bridge.road import ISO8608Road
@@ -42,7 +42,9 @@ OUTPUTS = {
 PEAK_OUTPUTS = ("n_peaks", "largest_peak")
 
 
-def time_step_bound(f_max: float | np.ndarray, crossing_length: float, speed: np.ndarray, omega_road: float | None) -> np.ndarray:
+def time_step_bound(
+    f_max: float | np.ndarray, crossing_length: float, speed: np.ndarray, omega_road: float | None
+) -> np.ndarray:
     """Largest admissible time step by thesis eq. 3.14 [s].
 
     Δt ≤ 1/10 · min(1/f_max, L/v, 2π/ω_u): the bridge's highest frequency of
@@ -50,7 +52,8 @@ def time_step_bound(f_max: float | np.ndarray, crossing_length: float, speed: np
     temporal cut-off ω_u (the thesis prints T_r = v κ_max; the period of the
     shortest road wave, λ_min / v = 2π/ω_u, is what is meant).
     """
-    periods = [np.broadcast_to(1.0 / np.asarray(f_max), np.shape(speed)), crossing_length / np.asarray(speed, dtype=float)]
+    speed = np.asarray(speed, dtype=float)
+    periods = [np.broadcast_to(1.0 / np.asarray(f_max), speed.shape), crossing_length / speed]
     if omega_road is not None:
         periods.append(np.full(np.shape(speed), 2 * math.pi / omega_road))
     return 0.1 * np.minimum.reduce(periods)
@@ -107,6 +110,10 @@ class PassageLoading(PartialModel):
     def check_components(self, components: Mapping[str, PartialModel]) -> None:
         bridge, vehicle = components["bridge"], components["vehicle"]
         assert isinstance(bridge, EulerBernoulliBeam) and isinstance(vehicle, Vehicle)
+        for name in ("n_modes", "elements_per_span", "evaluation_point"):
+            if np.ndim(getattr(bridge, name)):
+                raise ValueError(f"bridge.{bridge.name}.{name} cannot vary within a model (the modal bases of a "
+                                 "batch share one mesh and mode count): use one [[models]] entry per value")
         if self.max_time_step <= 0:
             return
         modal = bridge.modal_basis(_scalar_bearing(components["bearing"]))
@@ -117,7 +124,8 @@ class PassageLoading(PartialModel):
         if np.any(self.max_time_step > bound):
             raise ValueError(
                 f"loading.{self.name}.max_time_step = {self.max_time_step:g} s violates thesis eq. 3.14: it must be "
-                f"<= {float(bound.min()):.4g} s (0.1 × min(1/f_max, L/v, 2π/ω_u) with f_max = {float(np.max(f_max)):.4g} Hz)"
+                f"<= {float(bound.min()):.4g} s (0.1 × min(1/f_max, L/v, 2π/ω_u) with "
+                f"f_max = {float(np.max(f_max)):.4g} Hz)"
             )
 
     # -- evaluation ---------------------------------------------------------
