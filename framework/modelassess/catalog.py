@@ -24,6 +24,7 @@ from modelassess.errors import Described, UserError, did_you_mean, render_value,
 from modelassess.model import Output, ParameterSpec, PartialModel
 from modelassess.registry import Registry, load_registry
 from modelassess.schema import CatalogSchema, location_text, parse_schema
+from modelassess.uncertainty import Distribution, from_table
 
 
 @dataclass(frozen=True)
@@ -56,6 +57,27 @@ class SweepAxis:
 
 
 @dataclass(frozen=True)
+class UncertainInput:
+    """A parameter given by a distribution: one column of the sample matrix."""
+
+    model_class: str
+    partial_model: str
+    parameter: str
+    distribution: Distribution
+    spec: ParameterSpec
+
+    @property
+    def key(self) -> str:
+        """``"class/partial_model/parameter"``: the coordinate of the result's ``parameter`` dimension."""
+        return f"{self.model_class}/{self.partial_model}/{self.parameter}"
+
+    def used_by(self, model: GlobalModel) -> bool:
+        """Whether ``model`` uses the partial model of this input."""
+        pm = model.components.get(self.model_class)
+        return pm is not None and pm.name == self.partial_model
+
+
+@dataclass(frozen=True)
 class Catalog:
     """A validated catalog, ready to run."""
 
@@ -67,6 +89,7 @@ class Catalog:
     sweeps: tuple[SweepAxis, ...]
     responses: tuple[str, ...]
     outputs: Mapping[str, Output]
+    inputs: tuple[UncertainInput, ...] = ()
 
 
 def load_catalog(path: str | os.PathLike[str], *, plugins: tuple[str, ...] = ()) -> Catalog:
@@ -111,6 +134,7 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
                             expected="a name no other [[models]] table uses", found=name,
                             hint=f"models[{first}] is also called {name!r}")
     sweeps = resolver.sweeps(models)
+    inputs = resolver.uncertain_inputs(sweeps)
     outputs, responses = resolver.responses(models)
     for i, model in enumerate(models):
         swept = _with_sweeps(model, sweeps)
@@ -118,7 +142,7 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
             swept[model.root].check_components(swept)
         except ValueError as exc:
             raise UserError(str(exc), file=file, location=f"models[{i}] ({model.name})") from None
-    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs)
+    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs, inputs)
 
 
 _TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
@@ -335,8 +359,7 @@ class _Resolver:
 
     def coerce(self, spec: ParameterSpec, raw: Any, loc: str) -> Any:
         if isinstance(raw, dict):
-            raise self.error(f"parameter {spec.name!r} must be a fixed value: uncertain parameters (distributions) "
-                             "come in a later version", loc, expected=expected_value(spec), found=raw)
+            return self.distribution(spec, raw, loc).mean()  # the nominal value; sampled at run time
         value: Any
         if spec.kind == "float" and _is_number(raw):
             value = _to_float(raw)
@@ -361,6 +384,50 @@ class _Resolver:
             raise self.error(f"inadmissible value for parameter {spec.name!r} ({spec.doc})", loc,
                              expected=expected_value(spec, finite=finite), found=raw, hint=hint)
         return value
+
+    def distribution(self, spec: ParameterSpec, raw: Mapping[str, Any], loc: str) -> Distribution:
+        """An uncertain parameter's distribution, checked against the parameter's bounds."""
+        if not spec.batchable:
+            raise self.error(f"parameter {spec.name!r} cannot be uncertain", loc,
+                             expected=expected_value(spec), found=raw, hint="only numeric scalars take distributions")
+        if loc.startswith("models["):
+            raise self.error("a distribution must be declared in the top-level [parameters] tables", loc,
+                             expected="a fixed value in a per-model override", found=raw,
+                             hint="every model then shares one sample of that input")
+        try:
+            dist = from_table(raw, location=loc)
+        except UserError as exc:
+            raise exc.at(self.file) if self.file is not None else exc from None
+        low, high = (float(dist.ppf(q)) for q in (1e-9, 1 - 1e-9))
+        for value in (low, high):
+            if spec.violation(value) is not None:
+                raise self.error(f"the distribution of {spec.name!r} reaches inadmissible values", loc,
+                                 expected=f"values that are {expected_value(spec)} (checked at the 1e-9 and "
+                                          "1 - 1e-9 quantiles)", found=Described(f"{value:.6g}"),
+                                 hint="truncate it (truncnormal with lower/upper) or use a log-normal")
+        return dist
+
+    def uncertain_inputs(self, sweeps: tuple[SweepAxis, ...]) -> tuple[UncertainInput, ...]:
+        """Every parameter given by a distribution in the top-level [parameters] tables."""
+        inputs = []
+        swept = {(a.model_class, a.parameter) for a in sweeps}
+        for model_class, by_name in self.schema.parameters.items():
+            for name, table in by_name.items():
+                cls = self.registry.partial_model(model_class, name)
+                specs = {sp.name: sp for sp in cls.parameter_specs()}
+                for key, raw in table.items():
+                    if not isinstance(raw, dict):
+                        continue
+                    loc = f"parameters.{model_class}.{name}.{key}"
+                    if (model_class, key) in swept:
+                        raise self.error(f"parameter {key!r} is both swept and uncertain", loc,
+                                         expected="either a sweep value list or a distribution", found=raw)
+                    dist = self.distribution(specs[key], raw, loc)
+                    inputs.append(UncertainInput(model_class, name, key, dist, specs[key]))
+        if inputs and self.schema.sampling.samples < 2:
+            raise self.error("uncertain parameters need parameter samples", "sampling.samples",
+                             expected="an integer >= 2", found=self.schema.sampling.samples)
+        return tuple(inputs)
 
     # -- sweeps and responses ----------------------------------------------------
 
@@ -425,7 +492,7 @@ class _Resolver:
         assert common is not None
         wanted = self.schema.responses
         if wanted is None:
-            return common, tuple(common)
+            return common, tuple(name for name, out in common.items() if out.by_default)
         for i, name in enumerate(wanted):
             if name not in common:
                 raise unknown("response", name, common, file=self.file, location=f"responses[{i}]")

@@ -86,29 +86,47 @@ def _check_output(target: Path) -> None:
 
 
 def summary_table(ds) -> str:
-    """A plain-text table of the responses over model and the first sweep dimension."""
-    names = [v for v in ds.data_vars]
-    reduced = ds
-    for dim in ("sample", "subsample"):
-        if dim in reduced.dims:
-            reduced = reduced.mean(dim)
-    other = [d for d in reduced.dims if d != "model"]
+    """A plain-text table per response: models down, the first other dimension across.
+
+    Sub-samples and parameter samples are averaged (the heading says so);
+    further dimensions get one block per value.
+    """
+    import itertools
+
     lines = []
-    for name in names:
-        da = reduced[name]
-        lines.append(f"{name} [{da.attrs.get('units', '')}] — {da.attrs.get('long_name', '')}")
-        if other:
-            first = other[0]
-            da = da.transpose("model", first, ...)
-            header = f"{'model':<24}" + "".join(f"{float(v):>9.4g}" for v in ds[first].values)
-            lines.append(f"  {first} [{ds[first].attrs.get('units', '')}]".ljust(24) + header[24:])
-            for m in range(da.sizes["model"]):
-                vals = da.isel(model=m).values.reshape(da.sizes[first], -1)[:, 0]
-                lines.append(f"  {ds['model'].values[m]!s:<22}" + "".join(f"{v:>9.4f}" for v in vals))
-        else:
-            for m in range(da.sizes["model"]):
-                lines.append(f"  {ds['model'].values[m]!s:<22}{float(da.isel(model=m)):>9.4f}")
+    for name, da in ds.data_vars.items():
+        if "model" not in da.dims:
+            continue
+        notes = []
+        for dim, what in (("subsample", "process realisations"), ("sample", "parameter samples")):
+            if dim in da.dims:
+                notes.append(f"mean over {da.sizes[dim]} {what}")
+                da = da.mean(dim, keep_attrs=True)
+        heading = f"{name} [{da.attrs.get('units', '')}] — {da.attrs.get('long_name', '')}"
+        lines.append(heading + (f" ({'; '.join(notes)})" if notes else ""))
+        others = [d for d in da.dims if d != "model"]
+        column = others[0] if others else None
+        blocks = [d for d in others[1:]]
+        for values in itertools.product(*(range(da.sizes[d]) for d in blocks)):
+            block = da.isel(dict(zip(blocks, values, strict=True)))
+            if blocks:
+                label = ", ".join(f"{d} = {ds[d].values[i]}" for d, i in zip(blocks, values, strict=True))
+                lines.append(f"  {label}")
+            if column is not None:
+                unit = ds[column].attrs.get("units", "")
+                head = f"  {column}" + (f" [{unit}]" if unit not in ("", "1") else "")
+                lines.append(head.ljust(26) + "".join(f"{_cell(v):>10}" for v in ds[column].values))
+            for m, model in enumerate(ds["model"].values):
+                row = block.isel(model=m).values.reshape(-1)
+                lines.append(f"  {model!s:<24}" + "".join(f"{v:>10.4f}" for v in row))
     return "\n".join(lines)
+
+
+def _cell(value: object) -> str:
+    try:
+        return f"{float(value):.4g}"  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return str(value)
 
 
 def build_parser() -> argparse.ArgumentParser:

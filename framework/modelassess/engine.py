@@ -23,6 +23,8 @@ from modelassess.batch import Batch, RowStreams
 from modelassess.catalog import Catalog, GlobalModel, load_catalog
 from modelassess.model import PartialModel
 from modelassess.results import build_dataset
+from modelassess.schema import statistic_quantile
+from modelassess.uncertainty import sample
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,6 +70,12 @@ def evaluate_model(catalog: Catalog, model: GlobalModel) -> dict[str, np.ndarray
     varying: dict[str, dict[str, np.ndarray]] = {c: {} for c in model.components}
     for axis, values in zip(catalog.sweeps, layout.sweep_values, strict=True):
         varying[axis.model_class][axis.parameter] = values
+    samples = sample_matrix(catalog)
+    for j, uncertain in enumerate(catalog.inputs):
+        if uncertain.used_by(model):
+            values = samples[layout.sample, j]
+            varying[uncertain.model_class][uncertain.parameter] = values if uncertain.spec.kind == "float" else (
+                np.rint(values).astype(int))
     out = {name: np.empty(layout.size) for name in catalog.responses}
     for start in range(0, layout.size, sampling.block_size):
         rows = slice(start, min(start + sampling.block_size, layout.size))
@@ -79,7 +87,44 @@ def evaluate_model(catalog: Catalog, model: GlobalModel) -> dict[str, np.ndarray
             out[name][rows] = np.asarray(result[name], dtype=float)
     shape = layout.shape
     full = (*shape[:-1], sampling.subsamples)
+    if sampling.statistics:
+        return {name: subsample_statistics(values.reshape(shape), sampling.statistics) for name, values in out.items()}
     return {name: np.broadcast_to(values.reshape(shape), full) for name, values in out.items()}
+
+
+def sample_matrix(catalog: Catalog) -> np.ndarray:
+    """The (samples, inputs) matrix of the uncertain parameters, drawn once from the catalog seed.
+
+    References
+    ----------
+    Thesis §2.2, steps 1–2 (samples of the input distributions; LHS by default).
+    """
+    if not catalog.inputs:
+        return np.empty((catalog.schema.sampling.samples, 0))
+    sampling = catalog.schema.sampling
+    return sample([i.distribution for i in catalog.inputs], sampling.samples, catalog.schema.seed, sampling.method)
+
+
+def subsample_statistics(values: np.ndarray, statistics: list[str]) -> np.ndarray:
+    """Reduce the last axis (sub-samples) to the named statistics, stacked on a new last axis.
+
+    ``q95`` is the empirical 95 % quantile (linear interpolation), ``std`` the
+    sample standard deviation (ddof = 1; 0 for a single sub-sample).
+
+    References
+    ----------
+    Thesis §2.4.1.1 (the response of a parameter sample is a statistic of its sub-sampled processes).
+    """
+    out = []
+    for name in statistics:
+        q = statistic_quantile(name)
+        if q is not None:
+            out.append(np.quantile(values, q, axis=-1))
+        elif name == "std":
+            out.append(values.std(axis=-1, ddof=1) if values.shape[-1] > 1 else np.zeros(values.shape[:-1]))
+        else:
+            out.append(getattr(np, name)(values, axis=-1))
+    return np.stack(out, axis=-1)
 
 
 def run_catalog(catalog: Catalog | str | os.PathLike[str]) -> xr.Dataset:

@@ -147,10 +147,21 @@ def _kind_of(default: Any) -> str:
 
 @dataclass(frozen=True)
 class Output:
-    """A scalar response a partial model produces per evaluation row."""
+    """A scalar response a partial model produces per evaluation row.
+
+    Attributes
+    ----------
+    unit, long_name : str
+        Unit and description of the response.
+    by_default : bool
+        Whether a run without a ``responses`` list keeps it; costly extras
+        (for instance ones that need whole time histories) set False and are
+        computed only when a catalog asks for them.
+    """
 
     unit: str
     long_name: str
+    by_default: bool = True
 
 
 class ModelClass:

@@ -33,7 +33,8 @@ def package_version() -> str:
 def build_dataset(catalog: Catalog, results: list[dict[str, np.ndarray]]) -> xr.Dataset:
     """Stack per-model response arrays into one labelled Dataset."""
     sampling = catalog.schema.sampling
-    dims = ["model", *(a.dim for a in catalog.sweeps), "sample", "subsample"]
+    last = "statistic" if sampling.statistics else "subsample"
+    dims = ["model", *(a.dim for a in catalog.sweeps), "sample", last]
     data_vars = {}
     for name in catalog.responses:
         values = np.stack([r[name] for r in results])
@@ -50,9 +51,25 @@ def build_dataset(catalog: Catalog, results: list[dict[str, np.ndarray]]) -> xr.
     for model_class in classes:
         names = [m.components[model_class].name if model_class in m.components else "" for m in catalog.models]
         coords[f"model_{model_class}"] = ("model", names, {"units": "", "long_name": f"partial model of {model_class}"})
+    if sampling.statistics:
+        del coords["subsample"]
+        coords["statistic"] = ("statistic", list(sampling.statistics),
+                               {"units": "", "long_name": f"statistic over {sampling.subsamples} process realisations"})
+    if catalog.inputs:
+        from modelassess.engine import sample_matrix
+
+        data_vars["inputs"] = (("sample", "parameter"), sample_matrix(catalog),
+                               {"units": "", "long_name": "sampled value of each uncertain parameter "
+                                "(unit: coordinate parameter_units)"})
+        coords["parameter"] = ("parameter", [i.key for i in catalog.inputs],
+                               {"units": "", "long_name": "uncertain parameter (class/partial model/parameter)"})
+        coords["parameter_units"] = ("parameter", [i.spec.unit for i in catalog.inputs],
+                                     {"units": "", "long_name": "unit of the parameter"})
+        coords["parameter_distribution"] = ("parameter", [repr(i.distribution) for i in catalog.inputs],
+                                            {"units": "", "long_name": "distribution of the parameter"})
     ds = xr.Dataset(data_vars, coords=coords, attrs=provenance(catalog))
     for dim in ("sample", "subsample"):
-        if ds.sizes[dim] == 1:
+        if dim in ds.dims and ds.sizes[dim] == 1:
             ds = ds.isel({dim: 0}, drop=True)
     return ds
 

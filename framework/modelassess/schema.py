@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 from pydantic_core import PydanticCustomError
@@ -28,6 +28,33 @@ class Sampling(BaseModel):
     samples: int = Field(1, ge=1, description="parameter samples (thesis N)")
     subsamples: int = Field(1, ge=1, description="process realisations per parameter sample (thesis n, §2.4.1.1)")
     block_size: int = Field(512, ge=1, description="rows evaluated per batched call")
+    method: Literal["lhs", "random", "sobol"] = Field("lhs", description="design of the parameter samples")
+    statistics: list[str] = Field(
+        default_factory=list,
+        description="per-sample statistics over the sub-samples ('mean', 'std', 'min', 'max', 'q95', 'q99.5', ...); "
+        "empty keeps every sub-sample",
+    )
+
+    @field_validator("statistics")
+    @classmethod
+    def _known_statistics(cls, value: list[str]) -> list[str]:
+        for name in value:
+            if statistic_quantile(name) is None and name not in ("mean", "std", "min", "max"):
+                raise ValueError(f"unknown statistic {name!r}: expected mean, std, min, max or qNN (a percentile)")
+        if len(set(value)) != len(value):
+            raise ValueError("a statistic is listed twice")
+        return value
+
+
+def statistic_quantile(name: str) -> float | None:
+    """The probability of a quantile statistic ``qNN`` (``q95`` → 0.95), else None."""
+    if not name.startswith("q"):
+        return None
+    try:
+        percent = float(name[1:])
+    except ValueError:
+        return None
+    return percent / 100 if 0 < percent < 100 else None
 
 
 class ModelEntry(BaseModel):

@@ -36,8 +36,10 @@ OUTPUTS = {
     "DIF_u": Output("1", "dynamic increment factor of the displacement (max dynamic / max static)"),
     "DIF_eps": Output("1", "dynamic increment factor of the top-fibre strain (max dynamic / max static)"),
     "acc_norm": Output("1", "maximum absolute acceleration divided by g"),
-    "n_peaks": Output("1", "number of local maxima of the mid-span displacement during the crossing"),
-    "largest_peak": Output("1", "which local maximum (1-based) of the displacement during the crossing is largest"),
+    "n_peaks": Output("1", "number of local maxima of the mid-span displacement during the crossing", False),
+    "largest_peak": Output(
+        "1", "which local maximum (1-based) of the displacement during the crossing is largest", False
+    ),
 }
 PEAK_OUTPUTS = ("n_peaks", "largest_peak")
 
@@ -176,7 +178,7 @@ class PassageLoading(PartialModel):
         if peaks:
             assert result.history is not None
             t_on = -passage.start / passage.speed
-            t_off = (passage.modal.total_length - passage.start + np.max(passage.axle_offsets)) / passage.speed
+            t_off = (passage.modal.total_length - passage.start + passage.offsets().max(axis=1)) / passage.speed
             out["n_peaks"], out["largest_peak"] = crossing_peaks(
                 result.history["t"], result.history["u"], t_on, t_off, result.static_max_u
             )

@@ -31,8 +31,8 @@ def _one_sample(p: Passage, s: int, n_eval: int, rtol: float) -> tuple[float, fl
     omega = modal.omega
     c_b = 2 * np.broadcast_to(p.damping, (p.size, modal.n_modes))[s] * omega
     v = float(p.speed[s])
-    loads = np.broadcast_to(p.axle_loads, (p.size, len(p.axle_offsets)))[s]
-    offsets = np.asarray(p.axle_offsets, dtype=float)
+    offsets = p.offsets()[s]
+    loads = np.broadcast_to(p.axle_loads, p.offsets().shape)[s]
     N = modal.n_modes
     road = None
     if p.road is not None:

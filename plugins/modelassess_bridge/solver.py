@@ -57,8 +57,8 @@ class Passage:
         Where responses are taken [m].
     speed : ndarray, shape (S,)
         Vehicle speed [m/s].
-    axle_offsets : ndarray, shape (A,)
-        Distance of each axle behind the front axle [m].
+    axle_offsets : ndarray, shape (A,) or (S, A)
+        Distance of each axle behind the front axle [m], shared or per sample.
     axle_loads : ndarray, shape (S, A)
         Static axle loads [N].
     start : float
@@ -91,7 +91,7 @@ class Passage:
 
     def duration(self) -> np.ndarray:
         """Simulated time per sample [s]: run-in, crossing, free vibration."""
-        travel = self.modal.total_length - self.start + float(np.max(self.axle_offsets))
+        travel = self.modal.total_length - self.start + self.offsets().max(axis=1)
         return travel / self.speed + self.free_vibration
 
     def time_step(self) -> np.ndarray:
@@ -105,7 +105,12 @@ class Passage:
     def axle_positions(self, t: np.ndarray) -> np.ndarray:
         """Axle positions [m] at times ``t`` (shape (S, T)) → (S, T, A)."""
         front = self.start + self.speed[:, None] * t
-        return front[..., None] - self.axle_offsets
+        return front[..., None] - self.offsets()[:, None, :]
+
+    def offsets(self) -> np.ndarray:
+        """Axle offsets per sample [m], shape (S, A)."""
+        offsets = np.asarray(self.axle_offsets, dtype=float)
+        return np.broadcast_to(offsets, (self.size, offsets.shape[-1]))
 
 
 @dataclass(frozen=True)
@@ -156,7 +161,7 @@ def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
     PassageResult
     """
     p = passage
-    S, N, A = p.size, p.modal.n_modes, len(p.axle_offsets)
+    S, N, A = p.size, p.modal.n_modes, p.offsets().shape[1]
     omega = np.broadcast_to(p.modal.omega, (S, N))
     zeta = np.asarray(p.damping, dtype=float)
     dt = p.time_step()
@@ -294,9 +299,9 @@ def static_at_position(modal: ModalBasis, axle_offsets: np.ndarray, loads: np.nd
     The thesis's reference for the 8DOF DIF: the rear axle at the evaluation
     point (§4.3.1).  Same modes as the dynamic solution.
     """
-    offsets = np.asarray(axle_offsets, dtype=float)
-    x = evaluation_x + offsets[axle] - offsets  # front axle position so that `axle` sits at evaluation_x
     loads = np.atleast_2d(loads)
+    offsets = np.broadcast_to(np.asarray(axle_offsets, dtype=float), loads.shape)
+    x = evaluation_x + offsets[:, [axle]] - offsets  # axle positions with `axle` at evaluation_x
     q = modal.modal_static(np.broadcast_to(x, loads.shape), loads)  # (S, N)
     xe = np.full(loads.shape[0], float(evaluation_x))
     return np.einsum("sn,sn->s", q, modal.shape(xe)), -np.einsum("sn,sn->s", q, modal.curvature(xe))

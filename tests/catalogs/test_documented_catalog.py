@@ -22,7 +22,7 @@ def annotated_example() -> str:
 def test_the_annotated_example_is_the_verification_catalog_plus_defaults() -> None:
     example = tomllib.loads(annotated_example())
     shipped = tomllib.loads((ROOT / "catalogs" / "verification_pirton_lane.toml").read_text(encoding="utf-8"))
-    assert example["sampling"] == {"samples": 1, "subsamples": 1, "block_size": 512}
+    assert example["sampling"] == {"samples": 1, "subsamples": 1, "block_size": 512, "method": "lhs", "statistics": []}
     del example["sampling"], example["models"][2]["parameters"]
     assert example == shipped
 

@@ -127,7 +127,8 @@ CASES = [
     Case("unknown-top-level-key", lambda cat: cat.update(sed=3),
          ("sed: unknown key 'sed'", "expected: one of models, output,", "found:    sed", "did you mean 'seed'?")),
     Case("unknown-sampling-key", _set("sampling", "sampels", value=2),
-         ("sampling.sampels", "unknown key 'sampels'", "block_size, samples, subsamples", "did you mean 'samples'?")),
+         ("sampling.sampels", "unknown key 'sampels'", "block_size, method, samples, statistics, subsamples",
+          "did you mean 'samples'?")),
     # types
     Case("string-for-float", lambda cat: beam(cat).update(mass_per_length="heavy"),
          (f"{BEAM}.mass_per_length", "wrong type for parameter 'mass_per_length'",
@@ -139,9 +140,8 @@ CASES = [
     Case("partial-model-not-a-string", lambda cat: cat["models"][0].update(bearing=3),
          ("models[0].bearing", "expected: a string, one of 'elastomeric', 'elastomeric_en1337', 'pinned'",
           "found:    3")),
-    Case("distribution-not-yet", lambda cat: beam(cat).update(mass_per_length={"mean": 1.0, "sd": 0.1}),
-         (f"{BEAM}.mass_per_length", "distributions", "later version", "expected: a number > 0 [kg/m]",
-          "found:    {mean = 1.0, sd = 0.1}")),
+    Case("distribution-without-name", lambda cat: beam(cat).update(mass_per_length={"mean": 1.0, "sd": 0.1}),
+         (f"{BEAM}.mass_per_length", "no 'distribution' key", "expected: distribution = one of")),
     # missing keys
     Case("model-without-name", lambda cat: cat["models"][0].pop("name"),
          ("models[0]: missing required key 'name'", "expected: a key 'name'",

@@ -1,0 +1,126 @@
+"""Uncertain parameters, sub-sampled processes and statistics, on analytical models (no domain code)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from modelassess import parse_catalog, run_catalog
+from modelassess.errors import UserError
+
+FIXTURES = Path(__file__).parents[1] / "fixtures" / "plugins"
+
+CATALOG = """
+seed = 11
+plugins = ["analytic_plugin"]
+[sampling]
+samples = {samples}
+subsamples = {subsamples}
+block_size = {block}
+{statistics}
+[parameters.function.{name}]
+x1 = {{distribution = "uniform", lower = -3.14159, upper = 3.14159}}
+x2 = {{distribution = "normal", mean = 0.5, sd = 1.0}}
+x3 = {{distribution = "truncated_normal", mean = 0.0, sd = 2.0, lower = -1.0, upper = 1.0}}
+[[models]]
+name = "m"
+function = "{name}"
+{noise}
+"""
+
+
+@pytest.fixture(autouse=True)
+def analytic_plugin(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.syspath_prepend(str(FIXTURES))
+
+
+def catalog(samples=64, subsamples=1, block=512, statistics="", noisy=False):
+    name = "noisy_ishigami" if noisy else "ishigami"
+    text = CATALOG.format(samples=samples, subsamples=subsamples, block=block, statistics=statistics, name=name,
+                          noise='noise = "gaussian"' if noisy else "")
+    return parse_catalog(text, file="test.toml")
+
+
+def ishigami(x):
+    return np.sin(x[:, 0]) + 7 * np.sin(x[:, 1]) ** 2 + 0.1 * x[:, 2] ** 4 * np.sin(x[:, 0])
+
+
+def test_outputs_are_the_model_at_the_sampled_inputs():
+    ds = run_catalog(catalog())
+    x = ds.inputs.values
+    np.testing.assert_allclose(ds.y.sel(model="m").values, ishigami(x), rtol=1e-14)
+    assert list(ds.parameter.values) == ["function/ishigami/x1", "function/ishigami/x2", "function/ishigami/x3"]
+
+
+def test_latin_hypercube_marginals_follow_the_declared_distributions():
+    x = run_catalog(catalog(samples=400)).inputs.values
+    assert stats.kstest(x[:, 0], stats.uniform(-3.14159, 2 * 3.14159).cdf).pvalue > 0.01
+    assert stats.kstest(x[:, 1], stats.norm(0.5, 1.0).cdf).pvalue > 0.01
+    assert x[:, 2].min() >= -1.0 and x[:, 2].max() <= 1.0
+    # LHS: each of the 400 equal-probability strata of x1 holds exactly one point
+    strata = np.floor((x[:, 0] + 3.14159) / (2 * 3.14159) * 400).astype(int)
+    assert sorted(strata) == list(range(400))
+
+
+def test_results_do_not_depend_on_the_block_size():
+    a = run_catalog(catalog(subsamples=5, block=512, noisy=True))
+    b = run_catalog(catalog(subsamples=5, block=3, noisy=True))
+    np.testing.assert_array_equal(a.y.values, b.y.values)
+
+
+def test_statistics_over_subsamples_match_numpy():
+    raw = run_catalog(catalog(samples=8, subsamples=50, noisy=True))
+    stats_line = 'statistics = ["mean", "q95", "std"]'
+    reduced = run_catalog(catalog(samples=8, subsamples=50, noisy=True, statistics=stats_line))
+    y = raw.y.sel(model="m").values  # (sample, subsample)
+    np.testing.assert_allclose(reduced.y.sel(model="m", statistic="mean"), y.mean(axis=1))
+    np.testing.assert_allclose(reduced.y.sel(model="m", statistic="q95"), np.quantile(y, 0.95, axis=1))
+    np.testing.assert_allclose(reduced.y.sel(model="m", statistic="std"), y.std(axis=1, ddof=1))
+    # the noise is N(0, 0.5²) around the model value of the sample
+    np.testing.assert_allclose(y.mean(axis=1), ishigami(raw.inputs.values), atol=4 * 0.5 / np.sqrt(50))
+    assert 0.35 < y.std(axis=1, ddof=1).mean() < 0.65
+
+
+def test_sub_samples_are_independent_across_samples_and_reproducible():
+    y = run_catalog(catalog(samples=4, subsamples=3, noisy=True)).y.sel(model="m").values
+    noise = y - ishigami(run_catalog(catalog(samples=4, subsamples=3, noisy=True)).inputs.values)[:, None]
+    assert len(np.unique(np.round(noise, 12))) == noise.size
+
+
+@pytest.mark.parametrize(
+    ("table", "message"),
+    [
+        ('{distribution = "normal", mean = 1.0, sd = -1.0}', "sd"),
+        ('{distribution = "uniform", lower = 2.0, upper = 1.0}', "lower"),
+        ('{distribution = "normall", mean = 1.0, sd = 1.0}', "did you mean 'normal'"),
+    ],
+)
+def test_bad_distributions_are_user_errors(table, message):
+    text = CATALOG.format(samples=4, subsamples=1, block=8, statistics="", name="ishigami", noise="")
+    text = text.replace('x1 = {distribution = "uniform", lower = -3.14159, upper = 3.14159}', f"x1 = {table}")
+    with pytest.raises(UserError) as info:
+        parse_catalog(text, file="test.toml")
+    assert message in info.value.format()
+    assert "test.toml" in info.value.format()
+
+
+def test_a_distribution_reaching_inadmissible_values_is_refused():
+    from modelassess_bridge import plugin  # noqa: F401 - registered through the entry point
+
+    text = """
+[sampling]
+samples = 4
+[parameters.vehicle.quarter_truck_2dof]
+sprung_mass = {distribution = "normal", mean = 36000.0, sd = 9000.0}
+[[models]]
+name = "m"
+loading = "bvi_smooth"
+vehicle = "quarter_truck_2dof"
+bridge = "euler_bernoulli_beam"
+bearing = "pinned"
+"""
+    with pytest.raises(UserError, match="reaches inadmissible values"):
+        parse_catalog(text, file="t.toml")
