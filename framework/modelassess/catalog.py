@@ -90,6 +90,7 @@ class Catalog:
     responses: tuple[str, ...]
     outputs: Mapping[str, Output]
     inputs: tuple[UncertainInput, ...] = ()
+    metamodels: Mapping[str, PartialModel] = dataclasses.field(default_factory=dict)
 
 
 def load_catalog(path: str | os.PathLike[str], *, plugins: tuple[str, ...] = ()) -> Catalog:
@@ -142,7 +143,8 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
             swept[model.root].check_components(swept)
         except ValueError as exc:
             raise UserError(str(exc), file=file, location=f"models[{i}] ({model.name})") from None
-    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs, inputs)
+    metamodels = resolver.metamodels(inputs)
+    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs, inputs, metamodels)
 
 
 _TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
@@ -428,6 +430,39 @@ class _Resolver:
             raise self.error("uncertain parameters need parameter samples", "sampling.samples",
                              expected="an integer >= 2", found=self.schema.sampling.samples)
         return tuple(inputs)
+
+    def metamodels(self, inputs: tuple[UncertainInput, ...]) -> dict[str, PartialModel]:
+        """The candidate meta-models of ``[sensitivity]`` (one, or every registered one for 'auto')."""
+        spec = self.schema.sensitivity
+        if spec is None:
+            return {}
+        if len(inputs) < 2:
+            raise self.error("sensitivity indices need at least two uncertain parameters", "sensitivity",
+                             expected="two or more parameters given by distributions", found=len(inputs))
+        if self.schema.sampling.samples < 20:
+            raise self.error("a meta-model needs support points for its cross-validation", "sampling.samples",
+                             expected="an integer >= 20 (subsets of 10 samples, thesis §2.4.2.4)",
+                             found=self.schema.sampling.samples)
+        keys = [i.key for i in inputs]
+        for group, members in spec.groups.items():
+            for j, member in enumerate(members):
+                if member not in keys:
+                    raise unknown("uncertain parameter", member, keys, file=self.file,
+                                  location=f"sensitivity.groups.{location_text((group,))}[{j}]")
+        grouped = [m for members in spec.groups.values() for m in members]
+        if spec.groups and (sorted(grouped) != sorted(keys)):
+            missing = sorted(set(keys) - set(grouped)) or sorted(m for m in grouped if grouped.count(m) > 1)
+            raise self.error("the groups must cover every uncertain parameter exactly once", "sensitivity.groups",
+                             expected="each of " + ", ".join(keys) + " in one group", found=Described(
+                                 "left out or repeated: " + ", ".join(missing)))
+        if "metamodel" not in self.registry.model_classes:
+            raise self.error("no meta-model plugin is installed", "sensitivity.metamodel",
+                             expected="a plugin registering the model class 'metamodel'", found=spec.metamodel)
+        if spec.metamodel == "auto":
+            classes = self.registry.of_class("metamodel")
+        else:
+            classes = [self.partial_model("metamodel", spec.metamodel, "sensitivity.metamodel")]
+        return {cls.name: self.instance(cls, {}, "sensitivity") for cls in classes}
 
     # -- sweeps and responses ----------------------------------------------------
 

@@ -144,4 +144,11 @@ def run_catalog(catalog: Catalog | str | os.PathLike[str]) -> xr.Dataset:
     if not isinstance(catalog, Catalog):
         catalog = load_catalog(catalog)
     results = [evaluate_model(catalog, model) for model in catalog.models]
-    return build_dataset(catalog, results)
+    ds = build_dataset(catalog, results)
+    if catalog.schema.sensitivity is not None:
+        from modelassess.sensitivity.study import metamodel_indices
+
+        indices = metamodel_indices(ds, catalog)
+        ds = ds.merge(indices, combine_attrs="override")
+        ds.attrs.update(indices.attrs)
+    return ds

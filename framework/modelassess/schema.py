@@ -70,6 +70,28 @@ class ModelEntry(BaseModel):
         return dict(self.model_extra or {})
 
 
+class Sensitivity(BaseModel):
+    """Sobol' indices of every response, computed on a meta-model fitted to the samples (thesis §5.3–5.4)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    method: Literal["thesis", "saltelli2010", "jansen"] = Field("saltelli2010", description="estimator")
+    metamodel: str = Field("hybrid", min_length=1,
+                           description="partial model of class 'metamodel', or 'auto' for the best R²_cross")
+    r2_threshold: float = Field(0.85, ge=0.0, le=1.0, description="smallest accepted R²_cross (§5.3)")
+    accept_below_threshold: bool = Field(False, description="compute indices on a poorer meta-model (flagged)")
+    n: int = Field(1024, ge=16, description="base sample size N of each Sobol' design on the meta-model")
+    replicates: int = Field(4, ge=2, description="independent designs for the confidence interval")
+    confidence_level: float = Field(0.95, gt=0.0, lt=1.0)
+    groups: dict[str, list[str]] = Field(default_factory=dict,
+                                         description="group name -> uncertain parameters moved together")
+
+    @field_validator("r2_threshold", "confidence_level", mode="before")
+    @classmethod
+    def _float(cls, value: Any) -> Any:
+        return _as_float(value)
+
+
 class CatalogSchema(BaseModel):
     """A whole catalog file."""
 
@@ -84,6 +106,7 @@ class CatalogSchema(BaseModel):
     sampling: Sampling = Field(default_factory=Sampling)
     parameters: ParameterTables = Field(default_factory=dict)
     models: list[ModelEntry] = Field(min_length=1)
+    sensitivity: Sensitivity | None = Field(None, description="Sobol' indices on a fitted meta-model")
 
     @field_validator("sweep", mode="before")
     @classmethod

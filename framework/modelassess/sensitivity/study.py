@@ -1,0 +1,128 @@
+"""Sobol' indices of a Monte Carlo result, computed on fitted meta-models (thesis §5.3–5.4).
+
+For every global model, response, statistic and sweep point: fit the
+meta-model to the samples (inputs → response), check its predictive quality
+R²_cross against the threshold, and compute first-order and total indices on
+the fitted meta-model with replicated Sobol' designs.  Meta-models come from
+partial models of the class ``metamodel`` that provide ``estimator()``
+(a scikit-learn regressor).
+
+References
+----------
+Thesis §2.4.2 (meta-models and R²_cross), §5.3 (acceptance at R²_cross ≥ 0.85),
+§2.4.1.2 (estimators, grouped indices).
+"""
+
+from __future__ import annotations
+
+import itertools
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import xarray as xr
+from sklearn.base import clone
+
+from modelassess.sensitivity.quality import r2, r2_cross
+from modelassess.sensitivity.sobol import sobol_indices
+from modelassess.uncertainty.sampling import derive_seed
+
+if TYPE_CHECKING:
+    from modelassess.catalog import Catalog
+
+_SEED_PURPOSE = 7  # child stream of the run seed used for the Sobol' designs on meta-models
+
+
+def _estimator(candidate: Any) -> Any:
+    try:
+        return candidate.estimator()
+    except AttributeError:
+        raise TypeError(f"{candidate.key()} has no estimator() method: it cannot serve as a meta-model") from None
+
+
+def metamodel_indices(ds: xr.Dataset, catalog: Catalog) -> xr.Dataset:
+    """S1, ST (with confidence half-widths), R² and R²_cross for every response of ``ds``.
+
+    Parameters
+    ----------
+    ds
+        The Monte Carlo result of ``catalog`` (``inputs(sample, parameter)`` and
+        responses over ``model``, sweeps, ``sample`` and possibly ``statistic``).
+    catalog
+        Its catalog, with a ``[sensitivity]`` table.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables over ``model``, the sweep and statistic dimensions, ``response``
+        and ``parameter`` (or ``group``); ``metamodel_refused`` marks the cases
+        whose R²_cross is below the threshold (indices NaN unless accepted).
+    """
+    spec = catalog.schema.sensitivity
+    assert spec is not None
+    keys = [i.key for i in catalog.inputs]
+    labels = list(spec.groups) if spec.groups else keys
+    label_dim = "group" if spec.groups else "parameter"
+    responses = list(catalog.responses)
+    other = [d for d in ds[responses[0]].dims if d not in ("model", "sample")]
+    shape = (ds.sizes["model"], *(ds.sizes[d] for d in other), len(responses))
+    out = {name: np.full((*shape, len(labels)), np.nan) for name in ("S1", "S1_conf", "ST", "ST_conf")}
+    quality = {name: np.full(shape, np.nan) for name in ("R2", "R2_cross")}
+    chosen = np.full(shape, "", dtype=object)
+    refused = np.zeros(shape, dtype=bool)
+    for m, model in enumerate(catalog.models):
+        used = [j for j, i in enumerate(catalog.inputs) if i.used_by(model)]
+        if len(used) < 2:
+            continue
+        x = ds["inputs"].values[:, used]
+        dists = [catalog.inputs[j].distribution for j in used]
+        names = [keys[j] for j in used]
+        groups = _groups_used(spec.groups, names)
+        for idx in itertools.product(*(range(ds.sizes[d]) for d in other)):
+            for r, response in enumerate(responses):
+                y = ds[response].isel(model=m, **dict(zip(other, idx, strict=True))).values
+                where = (m, *idx, r)
+                if np.ptp(y) == 0:  # the response does not depend on the inputs: indices undefined
+                    continue
+                scores = {name: r2_cross(_estimator(c), x, y) for name, c in catalog.metamodels.items()}
+                best = max(scores, key=scores.__getitem__)
+                fitted = clone(_estimator(catalog.metamodels[best])).fit(x, y)
+                quality["R2_cross"][where], quality["R2"][where] = scores[best], r2(y, fitted.predict(x))
+                chosen[where] = best
+                if scores[best] < spec.r2_threshold:
+                    refused[where] = True
+                    if not spec.accept_below_threshold:
+                        continue
+                seed = int(derive_seed(catalog.schema.seed, _SEED_PURPOSE, *where).generate_state(1)[0])
+                res = sobol_indices(fitted.predict, dists, names, spec.n, seed, spec.method, groups,
+                                    "replicated", "sobol", spec.replicates, confidence_level=spec.confidence_level)
+                positions = [labels.index(lab) for lab in res[label_dim].values]
+                for name in out:
+                    out[name][(*where, positions)] = res[name].values
+    dims = ("model", *other, "response")
+    level = f"{spec.confidence_level:g}"
+    long = {"S1": "first-order Sobol' index", "ST": "total Sobol' index",
+            "S1_conf": f"half-width of the {level} confidence interval of S1 (replicated designs)",
+            "ST_conf": f"half-width of the {level} confidence interval of ST (replicated designs)"}
+    data = {name: ((*dims, label_dim), values, {"units": "1", "long_name": long[name]}) for name, values in out.items()}
+    data["R2"] = (dims, quality["R2"], {"units": "1", "long_name": "R² of the meta-model on its support points"})
+    data["R2_cross"] = (dims, quality["R2_cross"], {"units": "1", "long_name": "predictive R²_cross (subsets of 10)"})
+    data["metamodel"] = (dims, chosen.astype(str), {"units": "", "long_name": "meta-model used"})
+    data["metamodel_refused"] = (dims, refused.astype(np.int8),
+                                 {"units": "1", "long_name": f"1 where R²_cross < {spec.r2_threshold:g}"})
+    coords = {"response": ("response", responses, {"units": "", "long_name": "response"})}
+    if spec.groups:
+        coords["group"] = ("group", labels, {"units": "", "long_name": "group of uncertain parameters"})
+        coords["group_members"] = ("group", [",".join(m) for m in spec.groups.values()],
+                                   {"units": "", "long_name": "members of the group"})
+    attrs = {"sensitivity_method": spec.method, "sensitivity_N": spec.n, "sensitivity_replicates": spec.replicates,
+             "sensitivity_confidence_level": spec.confidence_level, "sensitivity_interval": "replicated",
+             "r2_threshold": spec.r2_threshold, "accept_below_threshold": int(spec.accept_below_threshold)}
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _groups_used(groups: dict[str, list[str]], names: list[str]) -> dict[str, list[str]] | None:
+    """The groups restricted to the parameters a model uses (empty groups dropped)."""
+    if not groups:
+        return None
+    kept = {g: [m for m in members if m in names] for g, members in groups.items()}
+    return {g: members for g, members in kept.items() if members}

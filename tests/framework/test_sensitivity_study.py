@@ -1,0 +1,104 @@
+"""Sobol' indices on fitted meta-models from a catalog, on analytical models (no domain code)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from modelassess import parse_catalog, run_catalog
+from modelassess.cli import main
+from modelassess.errors import UserError
+
+FIXTURES = Path(__file__).parents[1] / "fixtures" / "plugins"
+PI = 3.14159
+
+CATALOG = """
+seed = 3
+plugins = ["analytic_plugin"]
+[sampling]
+samples = {samples}
+[parameters.function.ishigami]
+a = {a}
+b = {b}
+x1 = {{distribution = "uniform", lower = -{pi}, upper = {pi}}}
+x2 = {{distribution = "uniform", lower = -{pi}, upper = {pi}}}
+x3 = {{distribution = "uniform", lower = -{pi}, upper = {pi}}}
+[sensitivity]
+metamodel = "{metamodel}"
+n = 256
+{extra}
+[[models]]
+name = "m"
+function = "ishigami"
+"""
+
+
+@pytest.fixture(autouse=True)
+def analytic_plugin(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.syspath_prepend(str(FIXTURES))
+
+
+def text(samples=200, a=0.0, b=0.0, metamodel="hybrid", extra=""):
+    return CATALOG.format(samples=samples, a=a, b=b, pi=PI, metamodel=metamodel, extra=extra)
+
+
+def test_a_function_of_one_input_gives_that_input_all_the_variance():
+    ds = run_catalog(parse_catalog(text()))
+    s1 = ds.S1.sel(model="m", response="y").values
+    st = ds.ST.sel(model="m", response="y").values
+    assert s1[0] > 0.95 and st[0] > 0.95  # y = sin x1: S1 = ST = 1 for x1, 0 for the others
+    assert np.all(np.abs(s1[1:]) < 0.03) and np.all(np.abs(st[1:]) < 0.03)
+    assert float(ds.R2_cross.sel(model="m", response="y")) > 0.9
+    assert int(ds.metamodel_refused.sum()) == 0
+    assert ds.attrs["sensitivity_method"] == "saltelli2010"
+    assert ds.S1.attrs["units"] == "1"
+
+
+def test_groups_move_their_columns_together():
+    groups = '[sensitivity.groups]\nfirst = ["function/ishigami/x1"]\nrest = ["function/ishigami/x2", ' \
+             '"function/ishigami/x3"]'
+    ds = run_catalog(parse_catalog(text(extra="").replace("n = 256\n", "n = 256\n" + groups + "\n")))
+    s1 = ds.S1.sel(model="m", response="y")
+    assert list(ds.group.values) == ["first", "rest"]
+    assert float(s1.sel(group="first")) > 0.95 and abs(float(s1.sel(group="rest"))) < 0.03
+
+
+def test_a_poor_metamodel_is_refused_with_exit_code_2_and_the_result_kept(tmp_path, capsys):
+    catalog = tmp_path / "ishigami.toml"
+    catalog.write_text(text(samples=30, a=7.0, b=0.1, metamodel="polynomial"))
+    out = tmp_path / "out.nc"
+    assert main(["run", str(catalog), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "R²_cross" in err and "r2_threshold = 0.85" in err and "accept_below_threshold" in err
+    with xr.open_dataset(out) as ds:
+        assert int(ds.metamodel_refused.sum()) == 1
+        assert np.isnan(ds.S1.values).all()
+        assert float(ds.R2_cross.squeeze()) < 0.85
+
+
+def test_accepting_a_poor_metamodel_computes_flagged_indices():
+    ds = run_catalog(parse_catalog(text(samples=30, a=7.0, b=0.1, metamodel="polynomial",
+                                        extra="accept_below_threshold = true")))
+    assert int(ds.metamodel_refused.sum()) == 1
+    assert np.isfinite(ds.S1.values).all()
+    assert ds.attrs["accept_below_threshold"] == 1
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ('[sensitivity.groups]\nall = ["function/ishigami/x1", "function/ishigami/x9"]', "unknown uncertain parameter"),
+        ('[sensitivity.groups]\nsome = ["function/ishigami/x1"]', "exactly once"),
+    ],
+)
+def test_bad_groups_are_user_errors(extra, message):
+    with pytest.raises(UserError, match=message):
+        parse_catalog(text().replace("n = 256\n", "n = 256\n" + extra + "\n"), file="s.toml")
+
+
+def test_too_few_samples_for_cross_validation_is_a_user_error():
+    with pytest.raises(UserError, match=">= 20"):
+        parse_catalog(text(samples=10), file="s.toml")
