@@ -43,6 +43,12 @@ def parse_features(text: str) -> tuple[int, ...] | None:
     return indices
 
 
+_SEARCH = ("choose_radius", "candidate_radii")
+_CHOOSE_DOC = "choose D among candidate_radii by the highest R²_cross for each data set (§2.4.2.4)"
+_RADII = (0.1, 0.15, 0.2, 0.3, 0.5, 0.8, 1.2)
+_RADII_DOC = "candidate influence radii D for choose_radius"
+
+
 @dataclass(frozen=True)
 class MetaModelDescription(PartialModel):
     """Base of the meta-model descriptions: parameters of one scikit-learn estimator."""
@@ -60,8 +66,33 @@ class MetaModelDescription(PartialModel):
         check_term_set(self.degree, self.interactions)  # type: ignore[attr-defined]
 
     def estimator_params(self) -> dict[str, Any]:
-        """Keyword arguments of the estimator (the parameter values by default)."""
-        return self.parameter_values()
+        """Keyword arguments of the estimator (the parameter values but the radius search)."""
+        return {k: v for k, v in self.parameter_values().items() if k not in _SEARCH}
+
+    def tuned_estimator(self, x: Any, y: Any) -> tuple[Pipeline, float, dict[str, float]]:
+        """The estimator for support points ``(x, y)``, its R²_cross and the settings chosen for them.
+
+        With ``choose_radius`` the influence radius D is the one of
+        ``candidate_radii`` with the highest R²_cross (thesis §2.4.2.4, Tables 5.2–5.3).
+
+        Returns
+        -------
+        estimator : Pipeline
+            Unfitted.
+        r2_cross : float
+            Its predictive coefficient of determination on ``(x, y)``.
+        settings : dict
+            ``{"influence_radius": D}`` when D was chosen, else empty.
+        """
+        from sklearn.base import clone
+
+        from modelassess_meta.quality import choose_influence_radius, r2_cross
+
+        estimator = self.estimator()
+        if not getattr(self, "choose_radius", False):
+            return estimator, r2_cross(estimator, x, y), {}
+        choice = choose_influence_radius(x, y, self.candidate_radii, estimator=estimator)  # type: ignore[attr-defined]
+        return clone(choice.estimator), choice.scores[choice.radius], {"influence_radius": choice.radius}
 
     def estimator(self) -> Pipeline:
         """The unfitted pipeline: min–max standardisation (eq. 2.26) and the meta-model.
@@ -127,6 +158,8 @@ class MovingLeastSquaresDescription(MetaModelDescription):
     alpha: float = parameter(0.38, unit="1", doc=_ALPHA_DOC, gt=0)
     influence_radius: float = parameter(0.8, unit="1", doc=_RADIUS_DOC, gt=0)
     ridge: float = parameter(1e-8, unit="1", doc=_RIDGE_DOC, ge=0)
+    choose_radius: bool = parameter(False, unit="", doc=_CHOOSE_DOC)
+    candidate_radii: tuple[float, ...] = parameter(_RADII, unit="1", doc=_RADII_DOC, gt=0)
 
 
 @dataclass(frozen=True)
@@ -161,6 +194,8 @@ class HybridDescription(MetaModelDescription):
     influence_radius: float = parameter(0.8, unit="1", doc=_RADIUS_DOC, gt=0)
     mls_features: str = parameter("all", unit="", doc="inputs of the MLS part: 'all' or zero-based indices '0, 2'")
     ridge: float = parameter(1e-8, unit="1", doc=_RIDGE_DOC, ge=0)
+    choose_radius: bool = parameter(False, unit="", doc=_CHOOSE_DOC)
+    candidate_radii: tuple[float, ...] = parameter(_RADII, unit="1", doc=_RADII_DOC, gt=0)
 
     def _check_term_sets(self) -> None:
         check_term_set(self.degree, self.interactions)
@@ -169,7 +204,7 @@ class HybridDescription(MetaModelDescription):
 
     def estimator_params(self) -> dict[str, Any]:
         """The parameter values with ``mls_features`` parsed to indices (or None)."""
-        return {**self.parameter_values(), "mls_features": parse_features(self.mls_features)}
+        return {**super().estimator_params(), "mls_features": parse_features(self.mls_features)}
 
 
 @hookimpl

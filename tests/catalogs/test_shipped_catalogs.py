@@ -41,6 +41,9 @@ def shrink(catalog: Catalog) -> str:
     sampling = data.setdefault("sampling", {})
     for key in ("samples", "subsamples"):
         sampling[key] = min(sampling.get(key, 1), 2)
+    if "sensitivity" in data:  # the meta-model's cross-validation needs 20 support points
+        sampling["samples"] = 20
+        data["sensitivity"].update(n=16, replicates=2, accept_below_threshold=True)
     shared = data.setdefault("parameters", {})
     for model in catalog.models:  # a table for every partial model used, so defaults get capped too
         for model_class, pm in model.components.items():
@@ -71,9 +74,11 @@ def test_shipped_catalog_validates_and_runs(path: Path, tmp_path: Path, capsys: 
 
     ds = modelassess.run_catalog(catalog)
 
-    assert set(ds.data_vars) == set(shipped.responses)
-    for name in ds.data_vars:
+    assert set(shipped.responses) <= set(ds.data_vars)
+    for name in shipped.responses:
         assert np.all(np.isfinite(ds[name].values)), f"{name} has non-finite values"
+    if shipped.schema.sensitivity is not None:
+        assert {"S1", "ST", "S1_conf", "ST_conf", "R2_cross"} <= set(ds.data_vars)
     for name, item in [*ds.data_vars.items(), *ds.coords.items()]:
         assert isinstance(item.attrs.get("units"), str), f"{name} has no units"
         assert item.attrs.get("long_name"), f"{name} has no long_name"

@@ -32,11 +32,20 @@ if TYPE_CHECKING:
 _SEED_PURPOSE = 7  # child stream of the run seed used for the Sobol' designs on meta-models
 
 
-def _estimator(candidate: Any) -> Any:
-    try:
-        return candidate.estimator()
-    except AttributeError:
-        raise TypeError(f"{candidate.key()} has no estimator() method: it cannot serve as a meta-model") from None
+def _assess(candidate: Any, x: np.ndarray, y: np.ndarray) -> tuple[Any, float, dict[str, float]]:
+    """(unfitted estimator, R²_cross, chosen settings) of one candidate meta-model for ``(x, y)``.
+
+    A partial model may tune itself to the data with ``tuned_estimator(x, y)``
+    (for instance an influence radius chosen by cross-validation); otherwise
+    its ``estimator()`` is scored as it is.
+    """
+    tuned = getattr(candidate, "tuned_estimator", None)
+    if tuned is not None:
+        return tuned(x, y)
+    if not hasattr(candidate, "estimator"):
+        raise TypeError(f"{candidate.key()} has no estimator() method: it cannot serve as a meta-model")
+    estimator = candidate.estimator()
+    return estimator, r2_cross(estimator, x, y), {}
 
 
 def metamodel_indices(ds: xr.Dataset, catalog: Catalog) -> xr.Dataset:
@@ -83,12 +92,13 @@ def metamodel_indices(ds: xr.Dataset, catalog: Catalog) -> xr.Dataset:
                 where = (m, *idx, r)
                 if np.ptp(y) == 0:  # the response does not depend on the inputs: indices undefined
                     continue
-                scores = {name: r2_cross(_estimator(c), x, y) for name, c in catalog.metamodels.items()}
-                best = max(scores, key=scores.__getitem__)
-                fitted = clone(_estimator(catalog.metamodels[best])).fit(x, y)
-                quality["R2_cross"][where], quality["R2"][where] = scores[best], r2(y, fitted.predict(x))
-                chosen[where] = best
-                if scores[best] < spec.r2_threshold:
+                assessed = {name: _assess(c, x, y) for name, c in catalog.metamodels.items()}
+                best = max(assessed, key=lambda name: assessed[name][1])
+                estimator, score, settings = assessed[best]
+                fitted = clone(estimator).fit(x, y)
+                quality["R2_cross"][where], quality["R2"][where] = score, r2(y, fitted.predict(x))
+                chosen[where] = best + "".join(f" {k}={v:g}" for k, v in settings.items())
+                if score < spec.r2_threshold:
                     refused[where] = True
                     if not spec.accept_below_threshold:
                         continue

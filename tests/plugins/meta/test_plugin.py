@@ -18,6 +18,7 @@ from modelassess_meta.plugin import (
     parse_features,
 )
 from modelassess_meta.polynomial import PolynomialResponseSurface
+from modelassess_meta.quality import r2_cross
 from modelassess_meta.standardise import make_metamodel
 
 DESCRIPTIONS = (PolynomialDescription, MovingLeastSquaresDescription, HybridDescription)
@@ -49,8 +50,22 @@ def test_estimator_is_a_standardising_pipeline_with_the_parameters(cls, estimato
     model = pipeline.named_steps["model"]
     assert type(model) is estimator
     values = cls().parameter_values()
-    values.pop("mls_features", None)
+    for not_an_estimator_parameter in ("mls_features", "choose_radius", "candidate_radii"):
+        values.pop(not_an_estimator_parameter, None)
     assert {k: v for k, v in model.get_params().items() if k in values} == values
+
+
+def test_the_influence_radius_is_chosen_by_r2_cross() -> None:
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-1, 1, (80, 2))
+    y = np.sin(3 * x[:, 0]) + 0.1 * x[:, 1]
+    description = MovingLeastSquaresDescription(choose_radius=True, candidate_radii=(0.2, 0.5, 2.0))
+    estimator, score, settings = description.tuned_estimator(x, y)
+    scores = {d: r2_cross(MovingLeastSquaresDescription(influence_radius=d).estimator(), x, y) for d in (0.2, 0.5, 2.0)}
+    best = max(scores, key=scores.__getitem__)
+    assert settings == {"influence_radius": best}
+    assert score == pytest.approx(scores[best], abs=1e-12)
+    assert estimator.get_params()["model__influence_radius"] == best
 
 
 def test_estimator_parameters_follow_the_description() -> None:
