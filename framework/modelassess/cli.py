@@ -169,7 +169,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("catalog", help="catalog file (TOML)")
     p.add_argument("-o", "--output", help="netCDF file to write (default: the catalog's output)")
     p.add_argument("-q", "--quiet", action="store_true", help="print only where the result went")
+    _plugin_commands(sub)
     return parser
+
+
+def _plugin_commands(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Sub-commands added by installed plugins (``modelassess_add_commands``).
+
+    A plugin set that does not load (a duplicate registration, say) adds no
+    command here; the built-in commands report the problem when they run.
+    """
+    from modelassess.registry import load_registry
+
+    try:
+        registry = load_registry()
+    except UserError:
+        return
+    registry.add_commands(sub)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

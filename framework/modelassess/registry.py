@@ -7,6 +7,7 @@ misspelt hook names.  Core code calls only this facade, never ``pm.hook``.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import importlib
 import importlib.metadata
@@ -74,6 +75,10 @@ class Registry:
     def info(self, obj: object) -> PluginInfo:
         """Where ``obj`` (a registered class) came from."""
         return self.origin[obj]
+
+    def add_commands(self, subparsers: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+        """Let every plugin add its sub-commands (hook ``modelassess_add_commands``)."""
+        self.manager.hook.modelassess_add_commands(subparsers=subparsers)
 
     # -- loading ---------------------------------------------------------------
 

@@ -124,3 +124,15 @@ bearing = "pinned"
 """
     with pytest.raises(UserError, match="reaches inadmissible values"):
         parse_catalog(text, file="t.toml")
+
+
+def test_a_plugin_adds_a_command(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    import modelassess.registry as registry
+
+    real = registry.load_registry
+    monkeypatch.setattr(registry, "load_registry", lambda modules=(), **kw: real(("analytic_plugin", *modules), **kw))
+    from modelassess.cli import main
+
+    assert main(["ishigami-value", "1.0", "2.0", "3.0"]) == 0
+    expected = np.sin(1.0) + 7 * np.sin(2.0) ** 2 + 0.1 * 3.0**4 * np.sin(1.0)
+    assert capsys.readouterr().out.strip() == f"{expected:.6f}"
