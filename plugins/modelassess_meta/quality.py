@@ -3,20 +3,9 @@
 R², R²_cross and the choice among meta-models are generic and live in
 :mod:`modelassess.sensitivity.quality`; they are re-exported here.
 
-Eq. 2.23 is exactly :func:`sklearn.metrics.r2_score` for one output without
-sample weights, R² = 1 − Σ(y_i − ŷ_i)² / Σ(y_i − ȳ)².  (Only for constant y,
-where eq. 2.23 is undefined, does scikit-learn return a finite 1.0 or 0.0.)
-
-R²_cross follows the thesis's procedure: split the n_s support points randomly
-into q subsets of 10 samples (q = n_s/10), predict each subset from a model fitted
-to the other q − 1, pool the predictions of all subsets and apply eq. 2.23 once
-to the pooled predictions.  That is ``cross_val_predict`` with a shuffled
-``KFold(q)``, not the mean of the subsets' R² (which is what ``cross_val_score``
-would average).
-
 References
 ----------
-Thesis §2.4.2.4, eq. 2.23, and the text on cross-validation and Table 2.1.
+Thesis §2.4.2.4 and Table 2.1.
 """
 
 from __future__ import annotations
