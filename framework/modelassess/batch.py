@@ -58,13 +58,19 @@ class Batch:
         Random streams, one per row.
     responses : tuple of str
         The responses the run keeps; a model may skip work for the others
-        (empty: all of its outputs).
+        (empty: all of its outputs); it may leave the others out of its result.
+    histories : tuple of str
+        Time histories to return (names of the root's ``histories``).
+    history_time_step : float or None
+        Sampling interval of the returned histories [s].
     """
 
     size: int
     components: Mapping[str, PartialModel]
     streams: RowStreams
     responses: tuple[str, ...] = ()
+    histories: tuple[str, ...] = ()
+    history_time_step: float | None = None
 
     def wants(self, response: str) -> bool:
         """Whether ``response`` is asked for."""

@@ -91,6 +91,7 @@ class Catalog:
     outputs: Mapping[str, Output]
     inputs: tuple[UncertainInput, ...] = ()
     metamodels: Mapping[str, PartialModel] = dataclasses.field(default_factory=dict)
+    histories: Mapping[str, Output] = dataclasses.field(default_factory=dict)
 
 
 def load_catalog(path: str | os.PathLike[str], *, plugins: tuple[str, ...] = ()) -> Catalog:
@@ -137,6 +138,7 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
     sweeps = resolver.sweeps(models)
     inputs = resolver.uncertain_inputs(sweeps)
     outputs, responses = resolver.responses(models)
+    histories = resolver.histories(models)
     for i, model in enumerate(models):
         swept = _with_sweeps(model, sweeps)
         try:
@@ -144,7 +146,7 @@ def parse_catalog(text: str, *, file: str | None = None, plugins: tuple[str, ...
         except ValueError as exc:
             raise UserError(str(exc), file=file, location=f"models[{i}] ({model.name})") from None
     metamodels = resolver.metamodels(inputs)
-    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs, inputs, metamodels)
+    return Catalog(file, text, schema, registry, models, sweeps, responses, outputs, inputs, metamodels, histories)
 
 
 _TOML_POSITION = re.compile(r"\(at line (\d+), column (\d+)\)")
@@ -518,6 +520,24 @@ class _Resolver:
                              hint=f"set it in [parameters.{model_class}.{pm.name}], or write one [[models]] "
                                   "table per value")
         return spec
+
+    def histories(self, models: tuple[GlobalModel, ...]) -> dict[str, Output]:
+        """The time histories asked for, offered by the root of every model."""
+        wanted = self.schema.histories
+        if not wanted:
+            return {}
+        if self.schema.sampling.statistics:
+            raise self.error("time histories are kept per sub-sample: they cannot go with sampling.statistics",
+                             "histories", expected="histories = [] or sampling.statistics = []", found=wanted)
+        common: dict[str, Output] | None = None
+        for model in models:
+            offered = dict(type(model.components[model.root]).histories)
+            common = offered if common is None else {k: v for k, v in common.items() if k in offered}
+        assert common is not None
+        for i, name in enumerate(wanted):
+            if name not in common:
+                raise unknown("time history", name, common, file=self.file, location=f"histories[{i}]")
+        return {name: common[name] for name in wanted}
 
     def responses(self, models: tuple[GlobalModel, ...]) -> tuple[dict[str, Output], tuple[str, ...]]:
         common: dict[str, Output] | None = None

@@ -77,19 +77,33 @@ def evaluate_model(catalog: Catalog, model: GlobalModel) -> dict[str, np.ndarray
             varying[uncertain.model_class][uncertain.parameter] = values if uncertain.spec.kind == "float" else (
                 np.rint(values).astype(int))
     out = {name: np.empty(layout.size) for name in catalog.responses}
+    histories: dict[str, list[np.ndarray]] = {name: [] for name in catalog.histories}
+    step = catalog.schema.history_time_step if catalog.histories else None
     for start in range(0, layout.size, sampling.block_size):
         rows = slice(start, min(start + sampling.block_size, layout.size))
         components = {c: _rows(pm, varying[c], rows) for c, pm in model.components.items()}
         streams = RowStreams(catalog.schema.seed, layout.sample[rows], layout.subsample[rows])
-        batch = Batch(rows.stop - rows.start, components, streams, catalog.responses)
+        batch = Batch(rows.stop - rows.start, components, streams, catalog.responses, tuple(catalog.histories), step)
         result = components[model.root].evaluate(batch)
         for name in catalog.responses:
             out[name][rows] = np.asarray(result[name], dtype=float)
+        for name in histories:
+            histories[name].append(np.asarray(result[name], dtype=float))
     shape = layout.shape
     full = (*shape[:-1], sampling.subsamples)
     if sampling.statistics:
         return {name: subsample_statistics(values.reshape(shape), sampling.statistics) for name, values in out.items()}
-    return {name: np.broadcast_to(values.reshape(shape), full) for name, values in out.items()}
+    arrays = {name: np.broadcast_to(values.reshape(shape), full) for name, values in out.items()}
+    for name, blocks in histories.items():
+        joined = pad_time(blocks)
+        arrays[name] = np.broadcast_to(joined.reshape(*shape, -1), (*full, joined.shape[-1]))
+    return arrays
+
+
+def pad_time(blocks: list[np.ndarray]) -> np.ndarray:
+    """Join (rows, T_b) blocks along rows, padding shorter histories with NaN to the longest T."""
+    length = max(b.shape[-1] for b in blocks)
+    return np.concatenate([np.pad(b, ((0, 0), (0, length - b.shape[-1])), constant_values=np.nan) for b in blocks])
 
 
 def sample_matrix(catalog: Catalog) -> np.ndarray:

@@ -210,6 +210,10 @@ class PartialModel:
         Responses returned by :meth:`evaluate`.
     presets : mapping of str to mapping
         Named parameter sets a catalog can select with ``preset = "..."``.
+    histories : mapping of str to Output
+        Time histories :meth:`evaluate` can return when ``batch.history_time_step``
+        is set: one array (rows, T) per asked name, sampled at ``k ·
+        history_time_step`` from the start of each row's simulation.
     is_process : bool
         True for a random process (sub-sampled per parameter sample); it
         draws from ``batch.streams.generators(model_class)``.
@@ -231,6 +235,7 @@ class PartialModel:
     outputs: ClassVar[Mapping[str, Output]] = {}
     presets: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
     is_process: ClassVar[bool] = False
+    histories: ClassVar[Mapping[str, Output]] = {}
     conformance_vary: ClassVar[tuple[str, ...]] = ()
     conformance_overrides: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
     xfail_checks: ClassVar[Mapping[str, str]] = {}

@@ -40,6 +40,12 @@ def build_dataset(catalog: Catalog, results: list[dict[str, np.ndarray]]) -> xr.
         values = np.stack([r[name] for r in results])
         out = catalog.outputs[name]
         data_vars[name] = (dims, values, {"units": out.unit, "long_name": out.long_name})
+    if catalog.histories:
+        length = max(r[name].shape[-1] for r in results for name in catalog.histories)
+        for name, out in catalog.histories.items():
+            values = np.stack([np.pad(r[name], [(0, 0)] * (r[name].ndim - 1) + [(0, length - r[name].shape[-1])],
+                                      constant_values=np.nan) for r in results])
+            data_vars[name] = ((*dims, "time"), values, {"units": out.unit, "long_name": out.long_name})
     coords: dict[str, tuple] = {
         "model": ("model", [m.name for m in catalog.models], {"units": "", "long_name": "global model"}),
         "sample": ("sample", np.arange(sampling.samples), {"units": "1", "long_name": "parameter sample"}),
@@ -47,6 +53,10 @@ def build_dataset(catalog: Catalog, results: list[dict[str, np.ndarray]]) -> xr.
     }
     for axis in catalog.sweeps:
         coords[axis.dim] = (axis.dim, axis.values, {"units": axis.spec.unit, "long_name": axis.spec.doc})
+    if catalog.histories:
+        step = catalog.schema.history_time_step
+        coords["time"] = ("time", step * np.arange(length),
+                          {"units": "s", "long_name": "time since the start of the simulation (NaN after its end)"})
     classes = sorted({c for m in catalog.models for c in m.components})
     for model_class in classes:
         names = [m.components[model_class].name if model_class in m.components else "" for m in catalog.models]

@@ -102,11 +102,18 @@ class CatalogSchema(BaseModel):
     output: str | None = Field(None, description="netCDF file written by `modelassess run`")
     plugins: list[str] = Field(default_factory=list, description="extra plugin modules to import (module names)")
     responses: list[str] | None = Field(None, min_length=1, description="responses to keep (default: all)")
+    histories: list[str] = Field(default_factory=list, description="time histories to keep (see `modelassess plugins`)")
+    history_time_step: float = Field(0.005, gt=0.0, description="sampling interval of the kept time histories [s]")
     sweep: dict[str, list[float]] = Field(default_factory=dict, description="'class.parameter' -> values")
     sampling: Sampling = Field(default_factory=Sampling)
     parameters: ParameterTables = Field(default_factory=dict)
     models: list[ModelEntry] = Field(min_length=1)
     sensitivity: Sensitivity | None = Field(None, description="Sobol' indices on a fitted meta-model")
+
+    @field_validator("history_time_step", mode="before")
+    @classmethod
+    def _float_step(cls, value: Any) -> Any:
+        return _as_float(value)
 
     @field_validator("sweep", mode="before")
     @classmethod

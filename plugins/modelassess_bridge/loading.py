@@ -42,6 +42,12 @@ OUTPUTS = {
     ),
 }
 PEAK_OUTPUTS = ("n_peaks", "largest_peak")
+HISTORIES = {
+    "u": Output("m", "displacement at the evaluation point (positive downward)"),
+    "u_static": Output("m", "static displacement at the evaluation point for the axle positions at that time"),
+    "curvature": Output("1/m", "curvature d2w/dx2 at the evaluation point (negative when sagging)"),
+    "acc": Output("m/s2", "acceleration at the evaluation point (positive downward)"),
+}
 
 
 def time_step_bound(
@@ -68,6 +74,7 @@ class PassageLoading(PartialModel):
     model_class: ClassVar[str] = "loading"
     requires: ClassVar[tuple[str, ...]] = ("vehicle", "bridge", "bearing")
     outputs: ClassVar[Mapping[str, Output]] = OUTPUTS
+    histories: ClassVar[Mapping[str, Output]] = HISTORIES
     vehicle_dynamics: ClassVar[bool] = True
     conformance_vary: ClassVar[tuple[str, ...]] = ("speed",)
     conformance_overrides: ClassVar[Mapping[str, Mapping[str, Any]]] = {
@@ -163,7 +170,7 @@ class PassageLoading(PartialModel):
     def evaluate(self, batch: Batch) -> dict[str, np.ndarray]:
         passage = self.passage(batch)
         peaks = any(batch.wants(name) for name in PEAK_OUTPUTS)
-        result = simulate(passage, keep_history=peaks)
+        result = simulate(passage, keep_history=peaks or bool(batch.histories))
         if self.static_reference == "rear_axle_at_point":
             static_u, static_sag = static_at_position(
                 passage.modal, passage.axle_offsets, passage.axle_loads, passage.evaluation_x
@@ -175,6 +182,9 @@ class PassageLoading(PartialModel):
             "DIF_eps": result.max_sagging / static_sag,
             "acc_norm": result.max_abs_acc / GRAVITY,
         }
+        if batch.histories:
+            assert result.history is not None and batch.history_time_step is not None
+            out.update(resample_histories(result.history, batch.histories, batch.history_time_step))
         if peaks:
             assert result.history is not None
             t_on = -passage.start / passage.speed
@@ -183,6 +193,23 @@ class PassageLoading(PartialModel):
                 result.history["t"], result.history["u"], t_on, t_off, result.static_max_u
             )
         return out
+
+
+def resample_histories(history: Mapping[str, np.ndarray], names: tuple[str, ...], step: float
+                       ) -> dict[str, np.ndarray]:
+    """Histories on the common grid ``k · step`` [s], linear between solver steps, NaN after each row's end."""
+    t = history["t"]
+    end = np.nanmax(t, axis=1)
+    grid = step * np.arange(int(np.floor(end.max() / step)) + 1)
+    out = {}
+    for name in names:
+        values = np.full((len(t), grid.size), np.nan)
+        for s in range(len(t)):
+            ok = np.isfinite(t[s])
+            inside = grid <= end[s]
+            values[s, inside] = np.interp(grid[inside], t[s, ok], history[name][s, ok])
+        out[name] = values
+    return out
 
 
 def row_modal_basis(bridge: EulerBernoulliBeam, bearing: Bearing, size: int) -> ModalBasis:

@@ -145,7 +145,11 @@ def _batched(array: np.ndarray, size: int, core_ndim: int) -> np.ndarray:
     return np.broadcast_to(array, (size, *array.shape[array.ndim - core_ndim :]))
 
 
-def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
+#: Engines of :func:`simulate`: ``"auto"`` is ``"compiled"`` where numba is importable, else ``"numpy"``.
+ENGINES = ("auto", "numpy", "compiled")
+
+
+def simulate(passage: Passage, *, keep_history: bool = False, engine: str = "auto") -> PassageResult:
     """Integrate a batch of passages with the loosely coupled modal Newmark scheme.
 
     Parameters
@@ -154,12 +158,37 @@ def simulate(passage: Passage, *, keep_history: bool = False) -> PassageResult:
         The batch definition.
     keep_history
         Also return time histories (``t``, ``u``, ``acc``, ``curvature``,
-        ``u_static``, ``force`` per axle) — memory O(S × n_steps).
+        ``u_static``, ``force`` per axle) — memory O(S × n_steps).  Histories
+        always come from the numpy engine.
+    engine
+        ``"numpy"``: the batched numpy implementation below, the reference.
+        ``"compiled"``: the numba kernel of :mod:`modelassess_bridge.kernel`,
+        the same scheme one sample per SIMD lane, maxima equal to the
+        reference to ~1e-12 relative (ImportError without numba).
+        ``"auto"`` (default): ``"compiled"`` if numba is importable, else ``"numpy"``.
 
     Returns
     -------
     PassageResult
+
+    References
+    ----------
+    Thesis §3.1.3 (Solution II); Newmark (1959).
     """
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
+    if engine != "numpy" and not keep_history:
+        from modelassess_bridge import kernel
+
+        if kernel.AVAILABLE:
+            return kernel.simulate(passage)
+        if engine == "compiled":
+            raise ImportError("engine='compiled' needs numba (pip install 'numba>=0.60')")
+    return _simulate_numpy(passage, keep_history=keep_history)
+
+
+def _simulate_numpy(passage: Passage, *, keep_history: bool = False) -> PassageResult:
+    """The numpy engine of :func:`simulate`: one vectorised update of the whole batch per time step."""
     p = passage
     S, N, A = p.size, p.modal.n_modes, p.offsets().shape[1]
     omega = np.broadcast_to(p.modal.omega, (S, N))

@@ -125,7 +125,7 @@ CASES = [
          ("responses[1]", "unknown response 'DIF_uu'", "expected: one of ", "DIF_eps", 'found:    "DIF_uu"',
           "did you mean 'DIF_u'?")),
     Case("unknown-top-level-key", lambda cat: cat.update(sed=3),
-         ("sed: unknown key 'sed'", "expected: one of models, output,", "found:    sed", "did you mean 'seed'?")),
+         ("sed: unknown key 'sed'", "expected: one of histories, history_time_step, models, output,", "found:    sed", "did you mean 'seed'?")),
     Case("unknown-sampling-key", _set("sampling", "sampels", value=2),
          ("sampling.sampels", "unknown key 'sampels'", "block_size, method, samples, statistics, subsamples",
           "did you mean 'samples'?")),

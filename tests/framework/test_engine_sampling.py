@@ -136,3 +136,33 @@ def test_a_plugin_adds_a_command(monkeypatch: pytest.MonkeyPatch, capsys: pytest
     assert main(["ishigami-value", "1.0", "2.0", "3.0"]) == 0
     expected = np.sin(1.0) + 7 * np.sin(2.0) ** 2 + 0.1 * 3.0**4 * np.sin(1.0)
     assert capsys.readouterr().out.strip() == f"{expected:.6f}"
+
+
+def test_time_histories_are_kept_on_a_common_grid() -> None:
+    from modelassess_bridge import plugin  # noqa: F401 - registered through the entry point
+
+    text = """
+seed = 1
+responses = ["DIF_u"]
+histories = ["u", "u_static"]
+history_time_step = 0.01
+[sweep]
+"loading.speed" = [20.0, 30.0]
+[parameters.bridge.euler_bernoulli_beam]
+n_modes = 3
+[[models]]
+name = "mw"
+loading = "moving_weight"
+vehicle = "quarter_truck_2dof"
+bridge = "euler_bernoulli_beam"
+bearing = "pinned"
+"""
+    ds = run_catalog(parse_catalog(text, file="h.toml"))
+    assert ds.u.dims == ("model", "speed", "time") and ds.u.attrs["units"] == "m"
+    np.testing.assert_allclose(ds.time.values[:3], [0.0, 0.01, 0.02])
+    # the slower passage lasts longer: (40 m / 20 m/s) + 1 s of free vibration = 3 s; the faster one ends earlier
+    fast, slow = ds.u.sel(model="mw", speed=30.0), ds.u.sel(model="mw", speed=20.0)
+    assert np.isfinite(slow.sel(time=2.99, method="nearest")) and np.isnan(fast.sel(time=2.99, method="nearest"))
+    # sampled histories reach the maxima behind the DIF within the sampling of the grid
+    dif = float(ds.DIF_u.sel(model="mw", speed=20.0))
+    assert float(slow.max() / ds.u_static.sel(model="mw", speed=20.0).max()) == pytest.approx(dif, rel=2e-3)
