@@ -25,6 +25,7 @@ from modelassess.model import PartialModel
 from modelassess.results import build_dataset
 from modelassess.schema import statistic_quantile
 from modelassess.uncertainty import sample
+from modelassess.uncertainty.fitting import log_likelihood
 
 
 @dataclasses.dataclass(frozen=True)
@@ -123,7 +124,9 @@ def subsample_statistics(values: np.ndarray, statistics: list[str]) -> np.ndarra
     """Reduce the last axis (sub-samples) to the named statistics, stacked on a new last axis.
 
     ``q95`` is the empirical 95 % quantile (linear interpolation), ``std`` the
-    sample standard deviation (ddof = 1; 0 for a single sub-sample).
+    sample standard deviation (ddof = 1; 0 for a single sub-sample),
+    ``loglik_<family>`` the maximised log-likelihood of a normal, log-normal or
+    Gumbel fit (:mod:`modelassess.uncertainty.fitting`).
 
     References
     ----------
@@ -134,6 +137,8 @@ def subsample_statistics(values: np.ndarray, statistics: list[str]) -> np.ndarra
         q = statistic_quantile(name)
         if q is not None:
             out.append(np.quantile(values, q, axis=-1))
+        elif name.startswith("loglik_"):
+            out.append(log_likelihood(values, name.removeprefix("loglik_")))
         elif name == "std":
             out.append(values.std(axis=-1, ddof=1) if values.shape[-1] > 1 else np.zeros(values.shape[:-1]))
         else:

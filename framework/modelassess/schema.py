@@ -38,9 +38,11 @@ class Sampling(BaseModel):
     @field_validator("statistics")
     @classmethod
     def _known_statistics(cls, value: list[str]) -> list[str]:
+        fits = ("loglik_normal", "loglik_lognormal", "loglik_gumbel")
         for name in value:
-            if statistic_quantile(name) is None and name not in ("mean", "std", "min", "max"):
-                raise ValueError(f"unknown statistic {name!r}: expected mean, std, min, max or qNN (a percentile)")
+            if statistic_quantile(name) is None and name not in ("mean", "std", "min", "max", *fits):
+                raise ValueError(f"unknown statistic {name!r}: expected mean, std, min, max, qNN (a percentile) "
+                                 "or " + ", ".join(fits))
         if len(set(value)) != len(value):
             raise ValueError("a statistic is listed twice")
         return value

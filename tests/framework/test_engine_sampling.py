@@ -166,3 +166,25 @@ bearing = "pinned"
     # sampled histories reach the maxima behind the DIF within the sampling of the grid
     dif = float(ds.DIF_u.sel(model="mw", speed=20.0))
     assert float(slow.max() / ds.u_static.sel(model="mw", speed=20.0).max()) == pytest.approx(dif, rel=2e-3)
+
+
+def test_log_likelihoods_of_fitted_distributions_match_the_closed_forms() -> None:
+    stats_line = 'statistics = ["loglik_normal", "loglik_lognormal", "loglik_gumbel"]'
+    raw = run_catalog(catalog(samples=3, subsamples=40, noisy=True))
+    y = raw.y.sel(model="m").values + 20.0  # shift: a log-normal needs positive values
+    fitted = run_catalog(catalog(samples=3, subsamples=40, noisy=True, statistics=stats_line))
+    n = y.shape[1]
+    # normal: maximised log-likelihood -n/2 (log(2 pi s^2) + 1) with the ML variance
+    normal = -n / 2 * (np.log(2 * np.pi * y.var(axis=1)) + 1)
+    from modelassess.uncertainty.fitting import log_likelihood
+
+    np.testing.assert_allclose(log_likelihood(y, "normal"), normal, rtol=1e-6)
+    # two-parameter log-normal: the normal of log y, minus the Jacobian sum of log y
+    logs = np.log(y)
+    lognormal = -n / 2 * (np.log(2 * np.pi * logs.var(axis=1)) + 1) - logs.sum(axis=1)
+    np.testing.assert_allclose(log_likelihood(y, "lognormal"), lognormal, rtol=1e-4)
+    # the catalog statistic is the same computation on the unshifted responses
+    np.testing.assert_allclose(fitted.y.sel(model="m", statistic="loglik_normal"),
+                               log_likelihood(raw.y.sel(model="m").values, "normal"))
+    gumbel = fitted.y.sel(model="m", statistic="loglik_gumbel").values
+    assert np.all(gumbel <= fitted.y.sel(model="m", statistic="loglik_normal").values + 5)  # Gaussian noise
