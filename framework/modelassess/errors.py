@@ -129,7 +129,7 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
 def unknown(kind: str, name: str, candidates: Iterable[str], **where: str) -> UserError:
     """A :class:`UserError` for an unknown ``kind`` called ``name``."""
     candidates = sorted(candidates)
-    noun, of, owner = kind.partition(" of ")  # "parameter of 'bridge/beam'" -> "parameter 'x' of 'bridge/beam'"
+    noun, of, owner = kind.partition(" of ")  # "parameter of 'class/name'" -> "parameter 'x' of 'class/name'"
     return UserError(
         f"unknown {noun} {name!r}{' of ' + owner if of else ''}",
         expected="one of " + ", ".join(candidates) if candidates else f"a registered {kind}",

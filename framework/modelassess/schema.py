@@ -264,7 +264,7 @@ def _misplaced(loc: tuple[Any, ...]) -> str | None:
 
 
 def _header(loc: tuple[Any, ...]) -> str:
-    """The TOML table header of a key path (array indices dropped: ``[models.parameters.bridge]``)."""
+    """The TOML table header of a key path (array indices dropped: ``[models.parameters.<class>]``)."""
     return location_text(tuple(p for p in loc if not isinstance(p, int)))
 
 

@@ -1,7 +1,7 @@
 """Maximum-likelihood fits of candidate distributions to sub-sampled responses (thesis §5.3, Fig. 5.3).
 
 The thesis fits a normal, a log-normal and an extreme-value type I (Gumbel,
-largest values) distribution to the responses of the road sub-samples of one
+largest values) distribution to the responses of the process sub-samples of one
 parameter sample and compares their log-likelihoods (appendix Tables 1–4).
 The fits are scipy.stats maximum-likelihood fits; the log-normal is the
 two-parameter one (location fixed at 0).
