@@ -550,7 +550,7 @@ def _group(g: int, lanes: int, order: np.ndarray, modes: np.ndarray, node_x: np.
                 for a in range(n_axles):
                     c = contact[a]
                     for lane in range(W):
-                        rhs[c, lane] = ktl[a, lane] * w[a, lane] + ctl[a, lane] * wd[a, lane]
+                        rhs[c, lane] += ktl[a, lane] * w[a, lane] + ctl[a, lane] * wd[a, lane]
                 if j == 0:  # at rest on the (uneven) ground: K y = K_t w, then M ÿ = f_v - K y
                     for lane in range(W):
                         for r in range(n_dofs):
@@ -558,7 +558,7 @@ def _group(g: int, lanes: int, order: np.ndarray, modes: np.ndarray, node_x: np.
                             for c in range(n_dofs):
                                 mat[r, c] = km[r, c, lane]
                         for a in range(n_axles):
-                            vec[contact[a]] = ktl[a, lane] * w[a, lane]
+                            vec[contact[a]] += ktl[a, lane] * w[a, lane]
                         _lu_solve(mat, vec, sol, lu)
                         for r in range(n_dofs):
                             y[r, lane] = sol[r]

@@ -85,6 +85,10 @@ class PassageLoading(PartialModel):
     free_vibration: float = parameter(1.0, unit="s", doc="time simulated after the last axle leaves", ge=0.0)
     max_time_step: float = parameter(0.0, unit="s", doc="largest time step; 0 = thesis eq. 3.14", ge=0.0)
     f_max: float = parameter(0.0, unit="Hz", doc="highest frequency of interest; 0 = highest mode used", ge=0.0)
+    contact_length: float = parameter(
+        0.0, unit="m", doc="length of the tyre contact patch each axle force is spread over; 0 = point forces", ge=0.0
+    )
+    contact_points: int = parameter(4, unit="1", doc="points that share each axle force over the contact patch", ge=1)
     static_reference: str = parameter(
         "max_over_positions",
         unit="",
@@ -149,17 +153,22 @@ class PassageLoading(PartialModel):
         road_model = self.road(batch)
         road = road_model.realise(speed, batch.streams.generators("road")) if road_model is not None else None
         loads = np.broadcast_to(vehicle.static_axle_loads(GRAVITY), (batch.size, vehicle.axle_count))
+        offsets = vehicle.axle_offsets()
+        tyres: Vehicle | ContactPatch = vehicle
+        if self.contact_length > 0 and self.contact_points > 1:
+            tyres = ContactPatch(vehicle, self.contact_length, self.contact_points)
+            offsets, loads = tyres.spread(offsets, loads)
         passage = Passage(
             modal=modal,
             damping=bridge.modal_damping(modal.omega),
             evaluation_x=bridge.evaluation_x(),
             speed=speed,
-            axle_offsets=vehicle.axle_offsets(),
+            axle_offsets=offsets,
             axle_loads=loads,
             start=self.start_position(),
             free_vibration=self.free_vibration,
             n_steps=1,
-            vehicle=vehicle if self.vehicle_dynamics else None,
+            vehicle=tyres if self.vehicle_dynamics else None,  # type: ignore[arg-type]
             road=road,
         )
         omega_u = float(road_model.omega_upper) if road_model is not None else None
@@ -193,6 +202,60 @@ class PassageLoading(PartialModel):
                 result.history["t"], result.history["u"], t_on, t_off, result.static_max_u
             )
         return out
+
+
+@dataclass(frozen=True)
+class ContactPatch:
+    """A vehicle whose every tyre touches the ground at ``points`` equally spaced points over ``length``.
+
+    Each point carries 1/points of the axle's static load and of its tyre
+    stiffness and damping, all acting on the axle's contact DOF, so the vehicle
+    is unchanged while a force entering or leaving the bridge ramps over
+    ``length / v`` instead of stepping.  That matters on spring-supported
+    (elastomeric) bridge ends, where the modes are not zero at the ends and a
+    stepped point force excites every mode: the peak acceleration then grows
+    with the number of modes instead of converging.
+
+    References
+    ----------
+    Thesis §3.1.4 (tyre envelopment over the contact patch); L. Frýba (1999), §1.6 (distributed moving loads).
+    """
+
+    vehicle: Vehicle
+    length: float
+    points: int
+
+    @property
+    def contact_dofs(self) -> tuple[int, ...]:
+        return tuple(np.repeat(self.vehicle.contact_dofs, self.points).tolist())
+
+    def shifts(self) -> np.ndarray:
+        """Positions of the points relative to the axle [m], centred (midpoints of equal sub-lengths)."""
+        return self.length * ((np.arange(self.points) + 0.5) / self.points - 0.5)
+
+    def spread(self, offsets: np.ndarray, loads: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Axle offsets and static loads of the points: shape (..., A · points)."""
+        offsets = np.repeat(np.asarray(offsets, dtype=float), self.points, axis=-1)
+        offsets = offsets - np.tile(self.shifts(), offsets.shape[-1] // self.points)
+        return offsets, np.repeat(np.asarray(loads, dtype=float), self.points, axis=-1) / self.points
+
+    def _per_point(self, values: np.ndarray) -> np.ndarray:
+        return np.repeat(np.asarray(values, dtype=float), self.points, axis=-1) / self.points
+
+    def tyre_stiffness(self) -> np.ndarray:
+        return self._per_point(self.vehicle.tyre_stiffness())
+
+    def tyre_damping(self) -> np.ndarray:
+        return self._per_point(self.vehicle.tyre_damping())
+
+    def mass_matrix(self) -> np.ndarray:
+        return self.vehicle.mass_matrix()
+
+    def damping_matrix(self) -> np.ndarray:
+        return self.vehicle.damping_matrix()
+
+    def stiffness_matrix(self) -> np.ndarray:
+        return self.vehicle.stiffness_matrix()
 
 
 def resample_histories(history: Mapping[str, np.ndarray], names: tuple[str, ...], step: float

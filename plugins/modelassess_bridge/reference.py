@@ -66,7 +66,7 @@ def _one_sample(p: Passage, s: int, n_eval: int, rtol: float) -> tuple[float, fl
             y, yd = z[2 * N : 2 * N + D].T, z[2 * N + D :].T
             force = loads + kt * (y[:, contact] - w) + ct * (yd[:, contact] - wd)
             f_v = np.zeros((len(t), D))
-            f_v[:, contact] = kt * w + ct * wd
+            np.add.at(f_v, (slice(None), contact), kt * w + ct * wd)
             ydd = (f_v - yd @ C.T - y @ K.T) @ M_inv.T
         else:
             force, ydd = np.broadcast_to(loads, w.shape), np.zeros((len(t), 0))
@@ -83,7 +83,7 @@ def _one_sample(p: Passage, s: int, n_eval: int, rtol: float) -> tuple[float, fl
         x0 = p.start - offsets
         w0 = road.elevation(x0[None])[0] if road is not None else np.zeros(len(offsets))
         f_st = np.zeros(D)
-        f_st[contact] = kt * w0
+        np.add.at(f_st, contact, kt * w0)
         z0[2 * N : 2 * N + D] = np.linalg.solve(K, f_st)
     # restart where an axle crosses a bridge end (kink of the contact geometry)
     events = np.concatenate([(offsets - p.start) / v, (modal.total_length + offsets - p.start) / v])

@@ -268,10 +268,10 @@ def _simulate_numpy(passage: Passage, *, keep_history: bool = False) -> PassageR
                     w = w + r[:, k]
                     wd = wd + rd[:, k]
                 f_v = np.zeros((S, D))
-                f_v[:, contact] = kt * w + ct * wd
+                np.add.at(f_v, (slice(None), contact), kt * w + ct * wd)  # several contact points may share a DOF
                 if j == 0:  # at rest on the (uneven) ground: K y = K_t w
                     f_st = np.zeros((S, D))
-                    f_st[:, contact] = kt * w
+                    np.add.at(f_st, (slice(None), contact), kt * w)
                     y = np.linalg.solve(K, f_st[..., None])[..., 0]
                     ydd = np.linalg.solve(M, (f_v - np.einsum("sij,sj->si", K, y))[..., None])[..., 0]
                 else:
