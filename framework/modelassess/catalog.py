@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from modelassess.catalog_inputs import UncertainInput, UncertaintyResolver, expected_value
+from modelassess.catalog_inputs import UncertainInput, InputResolver, expected_value
 from modelassess.errors import Described, UserError, did_you_mean, render_value, unknown
 from modelassess.model import Output, ParameterSpec, PartialModel
 from modelassess.registry import Registry, load_registry
@@ -185,7 +185,7 @@ def _top_level_hint(key: str) -> str | None:
     return None
 
 
-class _Resolver(UncertaintyResolver):
+class _Resolver(InputResolver):
     def __init__(self, schema: CatalogSchema, registry: Registry, file: str | None) -> None:
         self.schema = schema
         self.registry = registry

@@ -58,7 +58,7 @@ def expected_value(spec: ParameterSpec, *, finite: bool = False) -> str:
     return f"{text} [{spec.unit}]" if spec.unit not in ("", "1") else text
 
 
-class UncertaintyResolver:
+class InputResolver:
     """Resolution of distributions and meta-models; mixed into the catalog resolver."""
 
     schema: Any
