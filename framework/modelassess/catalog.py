@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from modelassess.catalog_inputs import UncertainInput, InputResolver, expected_value
+from modelassess.catalog_inputs import InputResolver, UncertainInput, expected_value
 from modelassess.errors import Described, UserError, did_you_mean, render_value, unknown
 from modelassess.model import Output, ParameterSpec, PartialModel
 from modelassess.registry import Registry, load_registry
